@@ -77,10 +77,10 @@ fn main() {
     );
     println!("baseline loop: {:.3e} simulated s / wall s", base);
     println!(
-        "{:<12} {:>9} {:>8} {:>14} {:>12} {:>10} {:>8} {:>9}",
+        "{:<12} {:>9} {:>9} {:>14} {:>12} {:>10} {:>8} {:>9}",
         "model",
         "sim_s",
-        "substeps",
+        "steps/smp",
         "sim_s/wall_s",
         "vs_baseline",
         "wall_s/1h",
@@ -106,10 +106,10 @@ fn main() {
         let rate = sim_s / wall;
         let st = sim.stats();
         println!(
-            "{:<12} {:>9.0} {:>8} {:>14.0} {:>12.4} {:>10.3} {:>8} {:>9.3}",
+            "{:<12} {:>9.0} {:>9.2} {:>14.0} {:>12.4} {:>10.3} {:>8} {:>9.3}",
             name,
             sim_s,
-            sim.substeps(),
+            sim.stats().steps as f64 / n as f64,
             rate,
             rate / base,
             3600.0 / rate,
@@ -131,10 +131,10 @@ fn main() {
     let rate = rough.len() as f64 / FS_HZ / wall;
     let st = sim.stats();
     println!(
-        "{:<12} {:>9.0} {:>8} {:>14.0} {:>12.4} {:>10.3} {:>8} {:>9.3}   (2.5 m/s^2 rms, {} friction events)",
+        "{:<12} {:>9.0} {:>9.2} {:>14.0} {:>12.4} {:>10.3} {:>8} {:>9.3}   (2.5 m/s^2 rms, {} friction events)",
         "qzs-rough",
         rough.len() as f64 / FS_HZ,
-        sim.substeps(),
+        sim.stats().steps as f64 / rough.len() as f64,
         rate,
         rate / base,
         3600.0 / rate,

@@ -36,14 +36,35 @@
 //!
 //! # Integrator
 //!
-//! Classical fixed-step RK4. Inside a step the floor acceleration is
-//! evaluated exactly (sweeps) or piecewise linearly between input samples
-//! (streaming). The step is chosen from the stiffest contact mode:
-//! `h <= STEP_OMEGA / omega_max` with
-//! `omega_max^2 = (k_tangent + k_stop) (1/m1 + 1/m2)` over the stages,
-//! i.e. ~60 steps per period of the end-stop contact oscillation. The
-//! convergence study (tests/seat.rs) shows that halving this step changes
-//! every transmissibility by far less than 0.5 %.
+//! Classical RK4 with the step chosen from the current *regime*: friction
+//! stage stuck or slipping, each end stop free or pushing (8 regimes, steps
+//! designed once per model and mass). For each regime the equations of motion
+//! are linearised with the largest tangent spring stiffness over the free
+//! travel (plus the stop stiffness and damping of a pushing stop) and the
+//! step is the largest with `h |Im lambda| <= STEP_OMEGA` (0.1, ~60 steps per
+//! period) and `h |Re lambda| <= STEP_DECAY` (0.5) over its eigenvalues. So
+//! the step is bounded by the end-stop contact stiffness only while a stop
+//! pushes (0-0.4 % of the time on a farm track): one RK4 step per 500 Hz
+//! sample for the 2DOF presets otherwise, six in contact.
+//!
+//! Each interval the caller steps by (a sample interval when streaming, a
+//! grid step in sweeps) is cut into equal sub-steps of at most the regime
+//! step, and the regime is re-read after every event. Events are located
+//! inside the sub-step and the sub-step is split there, so RK4 only ever
+//! integrates smooth pieces:
+//!
+//! * stop onset and release: the stop's engagement `min(k_s d, k_s d + c_s v)`
+//!   (penetration `d`) changes sign, found from the cubic Hermite interpolant
+//!   of the stage coordinate (which also catches a contact that starts and
+//!   ends inside one step) and refined by the Illinois method on re-integrated
+//!   partial steps to `k_s * 1e-9 m` ([`ONSET_TOL_M`]);
+//! * stick -> slip to `1e-9 F_c`, slip -> stick to `1e-3 v0` (as above).
+//!
+//! Inside a step the floor acceleration is evaluated exactly (sweeps) or
+//! piecewise linearly between input samples (streaming). The convergence
+//! studies (tests/seat.rs for transmissibility, tests/convergence.rs for
+//! seat-top a_w and VDV on a farm-track record) show that halving every
+//! step changes the results by far less than 0.5 %.
 //!
 //! A state that becomes non-finite, a displacement beyond ten times the
 //! stage's total travel, or a relative velocity above 100 m/s stops the run
@@ -64,17 +85,28 @@ use crate::error::{Error, Result};
 use crate::seat::{Preload, QzsForm, SeatModel, Spring, Stage, Topology};
 use serde::Serialize;
 
-/// Step criterion: h * omega_max <= STEP_OMEGA (~60 steps per period of the
-/// stiffest contact mode; RK4 phase error per period ~ 1e-6 relative).
+/// Step criterion for oscillation: `h |Im lambda| <= STEP_OMEGA` for every
+/// eigenvalue of the regime (~60 steps per period; RK4 phase error per
+/// period ~ 1e-6 relative).
 pub const STEP_OMEGA: f64 = 0.1;
+
+/// Step criterion for decay: `h |Re lambda| <= STEP_DECAY` (RK4 reproduces
+/// the decay factor e^-0.5 of a heavily damped mode per step to 4e-4, far
+/// inside its stability limit 2.78; such modes, e.g. the foam cushion's
+/// relative mode, only follow the input quasi-statically).
+pub const STEP_DECAY: f64 = 0.5;
 
 /// Upper limit of RK4 sub-steps per input sample (a model needing more at the
 /// given sample rate runs with this many and may then fail as unstable).
 pub const MAX_SUBSTEPS: usize = 4096;
 
-/// Maximum event-separated pieces per RK4 step (then the rest of the step is
-/// integrated without event location).
-const MAX_PIECES: usize = 8;
+/// Maximum located events per call of [`Core::step`] (then the rest of the
+/// interval is integrated without event location).
+const MAX_EVENTS: usize = 16;
+
+/// Tolerance of a located end-stop onset or release, as a penetration (m):
+/// the engagement (N) is located to `k_s ONSET_TOL_M`.
+pub const ONSET_TOL_M: f64 = 1e-9;
 
 /// Relative velocity treated as runaway (m/s).
 const RUNAWAY_VELOCITY_M_S: f64 = 100.0;
@@ -219,7 +251,86 @@ pub(crate) struct Plant {
     /// Friction capacity (N) of the friction stage, if any.
     fc: Option<f64>,
     v0: f64,
-    h_max: f64,
+    /// RK4 step per regime (index [`regime_index`]), s.
+    h_regime: [f64; 8],
+}
+
+/// Index of a regime: bit 0 the friction stage stuck, bits 1 and 2 end-stop
+/// contact of stage 1 (cushion or single stage) and stage 2 (suspension).
+#[inline(always)]
+fn regime_index(stuck: bool, contact: [bool; 2]) -> usize {
+    stuck as usize | (contact[0] as usize) << 1 | (contact[1] as usize) << 2
+}
+
+/// Points at which the tangent stiffness is sampled over the free travel.
+const STIFFNESS_SAMPLES: usize = 64;
+
+/// RK4 step of every regime: the largest `h` with `h |Im lambda| <=
+/// STEP_OMEGA` and `h |Re lambda| <= STEP_DECAY` for every eigenvalue of the
+/// equations of motion linearised with the largest
+/// tangent spring stiffness over the free travel (plus the stop stiffness
+/// and damping of a stage in contact). A regime in which nothing moves (a
+/// stuck single-stage seat) has an infinite step.
+fn regime_steps(stages: &[&Stage], zs: [f64; 2], m1: f64, m2: f64, mref: f64) -> [f64; 8] {
+    let kc = |i: usize, contact: bool| {
+        let st = stages[i];
+        let (lo, hi) = (-st.travel.down_m, st.travel.up_m);
+        let mut k: f64 = 0.0;
+        for j in 0..=STIFFNESS_SAMPLES {
+            let z = lo + (hi - lo) * j as f64 / STIFFNESS_SAMPLES as f64;
+            k = k.max(st.spring.stiffness(z).abs());
+        }
+        k = k.max(st.spring.stiffness(zs[i]).abs());
+        let c = st.damping_coefficient(mref);
+        if contact {
+            (
+                k + st.travel.stop_stiffness_n_m,
+                c + st.travel.stop_damping_ns_m,
+            )
+        } else {
+            (k, c)
+        }
+    };
+    let mut out = [f64::INFINITY; 8];
+    for (r, h) in out.iter_mut().enumerate() {
+        let (stuck, contact) = (r & 1 == 1, [r & 2 == 2, r & 4 == 4]);
+        let (k1, c1) = kc(0, contact[0]);
+        let mut a = nalgebra::Matrix4::<f64>::zeros();
+        a[(0, 1)] = 1.0;
+        if stages.len() == 2 {
+            let (k2, c2) = kc(1, contact[1]);
+            if stuck {
+                // m1 on the cushion over a fixed suspension.
+                a[(1, 0)] = -k1 / m1;
+                a[(1, 1)] = -c1 / m1;
+            } else {
+                let inv = 1.0 / m1 + 1.0 / m2;
+                a[(1, 0)] = -k1 * inv;
+                a[(1, 1)] = -c1 * inv;
+                a[(1, 2)] = k2 / m2;
+                a[(1, 3)] = c2 / m2;
+                a[(2, 3)] = 1.0;
+                a[(3, 0)] = k1 / m2;
+                a[(3, 1)] = c1 / m2;
+                a[(3, 2)] = -k2 / m2;
+                a[(3, 3)] = -c2 / m2;
+            }
+        } else if !stuck {
+            a[(1, 0)] = -k1 / m1;
+            a[(1, 1)] = -c1 / m1;
+        } else {
+            continue;
+        }
+        for l in a.complex_eigenvalues().iter() {
+            if l.im != 0.0 {
+                *h = h.min(STEP_OMEGA / l.im.abs());
+            }
+            if l.re != 0.0 {
+                *h = h.min(STEP_DECAY / l.re.abs());
+            }
+        }
+    }
+    out
 }
 
 impl Plant {
@@ -258,19 +369,7 @@ impl Plant {
                 vec![upper, lower],
             ),
         };
-        // Step size from the stiffest contact mode.
-        let inv = 1.0 / m1 + if two_dof { 1.0 / m2 } else { 0.0 };
-        let mut w2max: f64 = 0.0;
-        let mut rate: f64 = 0.0;
-        for (i, st) in stages.iter().enumerate() {
-            let z = if i == 0 { zs1 } else { zs2 };
-            let minv = if i == 0 { inv } else { 1.0 / m2 };
-            let k = st.spring.stiffness(z).abs() + st.travel.stop_stiffness_n_m;
-            w2max = w2max.max(k * minv);
-            let c = st.damping_coefficient(mref) + st.travel.stop_damping_ns_m;
-            rate = rate.max(c * minv);
-        }
-        let wmax = w2max.sqrt().max(rate);
+        let regime = regime_steps(&stages, [zs1, zs2], m1, m2, mref);
         Ok(Plant {
             two_dof,
             m1,
@@ -281,13 +380,36 @@ impl Plant {
             s2,
             fc,
             v0,
-            h_max: STEP_OMEGA / wmax,
+            h_regime: regime,
         })
     }
 
-    /// Maximum stable/accurate step (s).
+    /// Limit every regime step to `h` (the interval the caller steps by).
+    pub(crate) fn capped(mut self, h: f64) -> Plant {
+        for hr in &mut self.h_regime {
+            *hr = hr.min(h);
+        }
+        self
+    }
+
+    /// Divide every regime step by `refine` (>= 1; 2 halves them).
+    pub(crate) fn refined(mut self, refine: f64) -> Plant {
+        for h in &mut self.h_regime {
+            *h /= refine;
+        }
+        self
+    }
+
+    /// Step of the stiffest regime (end-stop contact), s: the step every
+    /// sub-step used before steps were chosen per regime.
     pub(crate) fn h_max(&self) -> f64 {
-        self.h_max
+        self.h_regime.iter().copied().fold(f64::INFINITY, f64::min)
+    }
+
+    /// Step of the regime `[stuck, contact stage 1, contact stage 2]`, s
+    /// (infinite when nothing moves: a stuck single-stage seat).
+    pub(crate) fn h_regime(&self, stuck: bool, contact: [bool; 2]) -> f64 {
+        self.h_regime[regime_index(stuck, contact)]
     }
 
     pub(crate) fn is_two_dof(&self) -> bool {
@@ -412,21 +534,95 @@ impl Plant {
         out
     }
 
-    /// Smallest fraction of the step from `y0` to `y1` at which a stage
-    /// coordinate crosses an end-stop boundary (linear interpolation).
+    #[inline(always)]
+    fn stage(&self, i: usize) -> &StageRt {
+        if i == 0 {
+            &self.s1
+        } else {
+            self.s2()
+        }
+    }
+
+    /// Engagement of stage `i`'s stop at `bound` (`sign` +1 upper, -1
+    /// lower), N: `min(k_s d, k_s d + c_s v)` with the penetration `d` and
+    /// its rate `v`, or `k_s d` while `d <= 0`. Continuous in time; the stop
+    /// pushes exactly while it is positive (see [`StageRt::force`]).
+    #[inline(always)]
+    fn engagement(&self, y: &State, i: usize, bound: f64, sign: f64) -> f64 {
+        let st = self.stage(i);
+        let d = sign * (st.zs + y[2 * i] - bound);
+        let e = st.ks * d;
+        if d <= 0.0 {
+            e
+        } else {
+            e.min(e + st.cs * sign * y[2 * i + 1])
+        }
+    }
+
+    /// Which stops push at `y` (regime for the step size), per stage.
     #[inline]
-    fn contact_fraction(&self, y0: &State, y1: &State) -> Option<f64> {
-        let mut best: Option<f64> = None;
+    fn engaged(&self, y: &State) -> [bool; 2] {
+        let mut out = [false; 2];
         let n = if self.two_dof { 2 } else { 1 };
-        for i in 0..n {
-            let st = if i == 0 { &self.s1 } else { self.s2() };
-            let (a, b) = (st.zs + y0[2 * i], st.zs + y1[2 * i]);
-            for bound in [st.up, -st.down] {
-                let (da, db) = (a - bound, b - bound);
-                if (da > 0.0) != (db > 0.0) && da != db {
-                    let th = da / (da - db);
-                    if th > 0.0 && th < 1.0 && best.is_none_or(|x| th < x) {
-                        best = Some(th);
+        for (i, o) in out.iter_mut().enumerate().take(n) {
+            let st = self.stage(i);
+            let zg = st.zs + y[2 * i];
+            *o = (zg > st.up && self.engagement(y, i, st.up, 1.0) > 0.0)
+                || (zg < -st.down && self.engagement(y, i, -st.down, -1.0) > 0.0);
+        }
+        out
+    }
+
+    /// Earliest end-stop event inside the step of length `h` from `y0` to
+    /// `y1`: a stop engaging (stage free at the start) or releasing (stage
+    /// engaged at the start). Returns `(stage, bound, sign, onset, guess,
+    /// bracket)`: the located function is `±engagement` (positive once the
+    /// event has happened), `guess` a fraction of the step for the first
+    /// iterate and `bracket` the fraction at which it is known positive. A
+    /// free stage's onset is found from the cubic Hermite interpolant of its
+    /// coordinate (values and velocities at both ends), which also catches a
+    /// contact that starts and ends inside the step.
+    #[inline]
+    fn stop_event(
+        &self,
+        y0: &State,
+        y1: &State,
+        h: f64,
+        regime: [bool; 2],
+    ) -> Option<(usize, f64, f64, bool, f64, f64)> {
+        let mut best: Option<(usize, f64, f64, bool, f64, f64)> = None;
+        let n = if self.two_dof { 2 } else { 1 };
+        for (i, &engaged) in regime.iter().enumerate().take(n) {
+            let st = self.stage(i);
+            if st.ks <= 0.0 {
+                continue;
+            }
+            let (z0, z1) = (st.zs + y0[2 * i], st.zs + y1[2 * i]);
+            for (bound, sign) in [(st.up, 1.0), (-st.down, -1.0)] {
+                let (d0, d1) = (sign * (z0 - bound), sign * (z1 - bound));
+                let found = if engaged {
+                    if d0 <= 0.0 {
+                        continue; // engaged at the other bound
+                    }
+                    let e0 = self.engagement(y0, i, bound, sign);
+                    let e1 = self.engagement(y1, i, bound, sign);
+                    (e0 > 0.0 && e1 <= 0.0).then(|| (false, e0 / (e0 - e1), 1.0))
+                } else if d0 > 0.0 {
+                    // Inside the stop but not pushing (rebounding): only an
+                    // engagement at the end of the step is seen.
+                    (self.engagement(y1, i, bound, sign) > 0.0).then_some((true, 0.5, 1.0))
+                } else {
+                    let (m0, m1) = (sign * y0[2 * i + 1] * h, sign * y1[2 * i + 1] * h);
+                    // Hermite bound: p(s) <= max(d0, d1) + 4/27 (|m0| + |m1|).
+                    if d0.max(d1) + 0.15 * (m0.abs() + m1.abs()) <= 0.0 {
+                        continue;
+                    }
+                    hermite_first_root(d0, m0, d1, m1)
+                        .map(|(root, peak)| (true, root, if d1 > 0.0 { 1.0 } else { peak }))
+                };
+                if let Some((onset, guess, bracket)) = found {
+                    if best.is_none_or(|b| guess < b.4) {
+                        best = Some((i, bound, sign, onset, guess, bracket));
                     }
                 }
             }
@@ -473,6 +669,116 @@ fn accept(y: &mut State, t: &mut f64, stats: &mut SimStats, mode: Mode, ynew: St
     stats.sim_time_s += dt;
 }
 
+/// After a piece: contact flags and impacts from the geometry, the regime
+/// from the stops that push. Returns `event` (whether the piece ended at an
+/// event).
+#[inline]
+fn finish_piece(
+    p: &Plant,
+    y: &State,
+    contact: &mut [bool; 2],
+    regime: &mut [bool; 2],
+    stats: &mut SimStats,
+    event: bool,
+) -> bool {
+    p.track_contact(y, contact, stats);
+    *regime = p.engaged(y);
+    event
+}
+
+/// First root in (0, 1] of the cubic Hermite interpolant with values `d0 <= 0`,
+/// `d1` and scaled slopes `m0`, `m1` at s = 0 and 1, if it becomes positive,
+/// and the end of the monotone piece on which it does (where it is positive).
+fn hermite_first_root(d0: f64, m0: f64, d1: f64, m1: f64) -> Option<(f64, f64)> {
+    let a = 2.0 * d0 + m0 - 2.0 * d1 + m1;
+    let b = -3.0 * d0 - 2.0 * m0 + 3.0 * d1 - m1;
+    let p = |s: f64| ((a * s + b) * s + m0) * s + d0;
+    // Critical points of p in (0, 1) split it into monotone pieces.
+    let mut cuts = [1.0f64; 3];
+    let (qa, qb, qc) = (3.0 * a, 2.0 * b, m0);
+    if qa.abs() > 1e-300 {
+        let disc = qb * qb - 4.0 * qa * qc;
+        if disc >= 0.0 {
+            let r = disc.sqrt();
+            let (r1, r2) = ((-qb - r) / (2.0 * qa), (-qb + r) / (2.0 * qa));
+            cuts[0] = r1.min(r2);
+            cuts[1] = r1.max(r2);
+        }
+    } else if qb.abs() > 1e-300 {
+        cuts[0] = -qc / qb;
+    }
+    let mut lo = 0.0;
+    for &c in &cuts {
+        if !(c > lo && c <= 1.0) {
+            continue;
+        }
+        if p(c) > 0.0 {
+            let mut hi = c;
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                if p(mid) > 0.0 {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            return Some((hi, c));
+        }
+        lo = c;
+    }
+    None
+}
+
+/// Illinois (modified regula falsi) root of `g` on `[lo, hi]` with
+/// `g(lo) = glo <= 0 < g(hi) = ghi`, starting at `t0`: returns the first
+/// point found with `0 < g <= tol` (the event has just happened there), or
+/// the upper bracket end after `iters` evaluations, with its payload.
+fn illinois<T>(
+    mut g: impl FnMut(f64) -> (f64, T),
+    (mut lo, mut glo): (f64, f64),
+    (mut hi, mut ghi, mut at_hi): (f64, f64, T),
+    t0: f64,
+    tol: f64,
+    iters: usize,
+) -> (f64, T) {
+    let mut t = t0;
+    let mut side = 0i8;
+    for _ in 0..iters {
+        if !(t > lo && t < hi) {
+            t = 0.5 * (lo + hi);
+            if !(t > lo && t < hi) {
+                break;
+            }
+        }
+        let (gt, at) = g(t);
+        if gt > 0.0 {
+            hi = t;
+            ghi = gt;
+            at_hi = at;
+            if gt <= tol {
+                break;
+            }
+            if side == 1 {
+                glo *= 0.5;
+            }
+            side = 1;
+        } else {
+            lo = t;
+            glo = gt;
+            if side == -1 {
+                ghi *= 0.5;
+            }
+            side = -1;
+        }
+        t = if ghi - glo > 0.0 {
+            (lo * ghi - hi * glo) / (ghi - glo)
+        } else {
+            0.5 * (lo + hi)
+        };
+    }
+    (hi, at_hi)
+}
+
 /// Statistics of a simulation run.
 #[derive(Debug, Clone, Default, Serialize, PartialEq)]
 pub struct SimStats {
@@ -511,7 +817,11 @@ pub(crate) struct Core {
     y: State,
     mode: Mode,
     t: f64,
+    /// End-stop contact per stage (geometry): impacts and contact time.
     contact: [bool; 2],
+    /// End-stop regime per stage for the step size: the stop pushes
+    /// ([`Plant::engaged`]).
+    regime: [bool; 2],
     pub(crate) stats: SimStats,
     model: String,
 }
@@ -524,12 +834,14 @@ impl Core {
             plant.s1.in_contact(0.0),
             plant.two_dof && plant.s2().in_contact(0.0),
         ];
+        let regime = plant.engaged(&y);
         Core {
             plant,
             y,
             mode,
             t: 0.0,
             contact,
+            regime,
             stats: SimStats::default(),
             model: model.to_string(),
         }
@@ -544,6 +856,9 @@ impl Core {
     pub(crate) fn set_state(&mut self, y: State) {
         self.y = y;
         self.mode = Mode::Slip(1.0);
+        let p = &self.plant;
+        self.contact = [p.s1.in_contact(y[0]), p.two_dof && p.s2().in_contact(y[2])];
+        self.regime = p.engaged(&y);
     }
 
     pub(crate) fn is_stuck(&self) -> bool {
@@ -554,10 +869,55 @@ impl Core {
         self.plant.operator_acc(&self.y, ae, self.mode)
     }
 
-    /// Advance by `h` from local time `t0` (the frame of `acc`), with stick/
-    /// slip and end-stop contact events located inside the step: the step is
-    /// split at every event so RK4 only ever integrates smooth pieces.
-    pub(crate) fn step<F: Fn(f64) -> f64>(&mut self, t0: f64, h: f64, acc: &F) -> Result<()> {
+    /// Advance by `h` from local time `t0` (the frame of `acc`).
+    ///
+    /// The interval is cut into equal RK4 sub-steps of at most the step of
+    /// the current regime (friction stuck or slipping, each end stop free or
+    /// in contact; never below `h_min`), and the regime is re-read after every
+    /// event. Stick/slip switches and end-stop contact onsets are located
+    /// inside the sub-step and the sub-step is split there, so RK4 only ever
+    /// integrates smooth pieces: a contact onset to `ONSET_TOL_M`, a
+    /// break-away to `1e-9 F_c`, a stick to `1e-3 v0`.
+    pub(crate) fn step<F: Fn(f64) -> f64>(
+        &mut self,
+        t0: f64,
+        h: f64,
+        h_min: f64,
+        acc: &F,
+    ) -> Result<()> {
+        let mut tau = t0;
+        let mut rem = h;
+        let mut events = 0;
+        while rem > 1e-12 * h {
+            let hr = self
+                .plant
+                .h_regime(self.mode == Mode::Stuck, self.regime)
+                .max(h_min);
+            let piece = if hr >= rem {
+                rem
+            } else {
+                rem / (rem / hr).ceil()
+            };
+            let locate = events < MAX_EVENTS;
+            let (advanced, event) = self.piece(tau, piece, acc, locate);
+            events += event as usize;
+            tau += advanced;
+            rem -= advanced;
+        }
+        self.check()
+    }
+
+    /// One sub-step of at most `piece` from `tau`, cut at the first event
+    /// (when `locate`). Returns the time advanced and whether it ended at an
+    /// event.
+    #[inline]
+    fn piece<F: Fn(f64) -> f64>(
+        &mut self,
+        tau: f64,
+        piece: f64,
+        acc: &F,
+        locate: bool,
+    ) -> (f64, bool) {
         let Core {
             plant: p,
             y: sy,
@@ -565,119 +925,130 @@ impl Core {
             t: st,
             stats,
             contact,
+            regime,
             ..
         } = self;
+        let mode = *smode;
         let vi = p.vi();
-        let mut tau = t0;
-        let mut rem = h;
-        let mut pieces = 0;
-        loop {
-            pieces += 1;
-            let plain = pieces > MAX_PIECES;
-            let mut piece = rem;
-            let mut y_new = p.rk4(sy, *smode, tau, piece, acc);
-            stats.steps += 1;
-            if !plain {
-                if let Some(th) = p.contact_fraction(sy, &y_new) {
-                    if th * piece > 1e-9 * h {
-                        piece *= th;
-                        y_new = p.rk4(sy, *smode, tau, piece, acc);
+        let mut y_new = p.rk4(sy, mode, tau, piece, acc);
+        stats.steps += 1;
+        if !locate {
+            accept(sy, st, stats, mode, y_new, piece);
+            return (piece, finish_piece(p, sy, contact, regime, stats, false));
+        }
+        let mut len = piece;
+        let mut at_stop = false;
+        if let Some((i, bound, sign, onset, guess, bracket)) =
+            p.stop_event(sy, &y_new, piece, *regime)
+        {
+            let dir = if onset { 1.0 } else { -1.0 };
+            let g = |y: &State| dir * p.engagement(y, i, bound, sign);
+            let y0 = *sy;
+            let hi = if bracket >= 1.0 {
+                Some((piece, g(&y_new), y_new))
+            } else {
+                // A contact that starts and ends inside the step: bracket it
+                // where the interpolant peaks.
+                let yp = p.rk4(&y0, mode, tau, bracket * piece, acc);
+                stats.steps += 1;
+                (g(&yp) > 0.0).then(|| (bracket * piece, g(&yp), yp))
+            };
+            if let Some(hi) = hi.filter(|h| h.1 > 0.0) {
+                let (dt, yc) = illinois(
+                    |t| {
+                        let y = p.rk4(&y0, mode, tau, t, acc);
                         stats.steps += 1;
-                    }
-                }
-            }
-            let fc = match p.fc {
-                Some(fc) if !plain => fc,
-                _ => {
-                    accept(sy, st, stats, *smode, y_new, piece);
-                    p.track_contact(sy, contact, stats);
-                    tau += piece;
-                    rem -= piece;
-                    if rem <= 1e-12 * h || plain {
-                        break;
-                    }
-                    continue;
-                }
-            };
-            let advanced = match *smode {
-                Mode::Slip(s) => {
-                    let v_old = sy[vi];
-                    let v_new = y_new[vi];
-                    if v_new * s > 0.0 {
-                        accept(sy, st, stats, *smode, y_new, piece);
-                        piece
-                    } else {
-                        // Velocity reached zero inside the piece: regula falsi.
-                        let (mut lo, mut vlo, mut hi, mut vhi) = (0.0, v_old, piece, v_new);
-                        let mut yc = *sy;
-                        let mut dt = 0.0;
-                        for _ in 0..6 {
-                            let th = if (vlo - vhi).abs() > 0.0 {
-                                lo + (hi - lo) * vlo / (vlo - vhi)
-                            } else {
-                                lo
-                            };
-                            dt = th.clamp(lo, hi);
-                            if dt <= 0.0 {
-                                yc = *sy;
-                                break;
-                            }
-                            yc = p.rk4(sy, *smode, tau, dt, acc);
-                            stats.steps += 1;
-                            let vc = yc[vi];
-                            if vc.abs() <= 1e-3 * p.v0 {
-                                break;
-                            }
-                            if vc * s > 0.0 {
-                                lo = dt;
-                                vlo = vc;
-                            } else {
-                                hi = dt;
-                                vhi = vc;
-                            }
-                        }
-                        yc[vi] = 0.0;
-                        accept(sy, st, stats, *smode, yc, dt);
-                        let f = p.required_friction(sy, acc(tau + dt));
-                        *smode = if f.abs() <= fc {
-                            Mode::Stuck
-                        } else {
-                            Mode::Slip(-f.signum())
-                        };
-                        stats.friction_events += 1;
-                        dt
-                    }
-                }
-                Mode::Stuck => {
-                    let f1 = p.required_friction(&y_new, acc(tau + piece));
-                    if f1.abs() <= fc {
-                        accept(sy, st, stats, *smode, y_new, piece);
-                        piece
-                    } else {
-                        let f0 = p.required_friction(sy, acc(tau));
-                        let g0 = f0.abs() - fc;
-                        let g1 = f1.abs() - fc;
-                        let th = if g0 < 0.0 { -g0 / (g1 - g0) } else { 0.0 };
-                        let dt = (th * piece).clamp(0.0, piece);
-                        if dt > 0.0 {
-                            let yc = p.rk4(sy, Mode::Stuck, tau, dt, acc);
-                            stats.steps += 1;
-                            accept(sy, st, stats, *smode, yc, dt);
-                        }
-                        *smode = Mode::Slip(-f1.signum());
-                        stats.friction_events += 1;
-                        dt
-                    }
-                }
-            };
-            p.track_contact(sy, contact, stats);
-            tau += advanced;
-            rem -= advanced;
-            if rem <= 1e-12 * h {
-                break;
+                        (g(&y), y)
+                    },
+                    (0.0, g(&y0)),
+                    hi,
+                    guess * piece,
+                    p.stage(i).ks * ONSET_TOL_M,
+                    40,
+                );
+                len = dt;
+                y_new = yc;
+                at_stop = true;
             }
         }
-        self.check()
+        let fc = match p.fc {
+            Some(fc) => fc,
+            None => {
+                accept(sy, st, stats, mode, y_new, len);
+                return (len, finish_piece(p, sy, contact, regime, stats, at_stop));
+            }
+        };
+        match mode {
+            Mode::Slip(s) => {
+                if y_new[vi] * s > 0.0 {
+                    accept(sy, st, stats, mode, y_new, len);
+                    return (len, finish_piece(p, sy, contact, regime, stats, at_stop));
+                }
+                // The velocity reaches zero inside the piece.
+                let y0 = *sy;
+                let v0 = y0[vi] * s;
+                let (dt, mut yc) = if v0 > 0.0 {
+                    illinois(
+                        |t| {
+                            let y = p.rk4(&y0, mode, tau, t, acc);
+                            stats.steps += 1;
+                            (-y[vi] * s, y)
+                        },
+                        (0.0, -v0),
+                        (len, -y_new[vi] * s, y_new),
+                        len * v0 / (v0 - y_new[vi] * s),
+                        1e-3 * p.v0,
+                        24,
+                    )
+                } else {
+                    (0.0, y0)
+                };
+                yc[vi] = 0.0;
+                accept(sy, st, stats, mode, yc, dt);
+                let f = p.required_friction(sy, acc(tau + dt));
+                *smode = if f.abs() <= fc {
+                    Mode::Stuck
+                } else {
+                    Mode::Slip(-f.signum())
+                };
+                stats.friction_events += 1;
+                finish_piece(p, sy, contact, regime, stats, false);
+                (dt, true)
+            }
+            Mode::Stuck => {
+                let excess = |y: &State, t: f64| p.required_friction(y, acc(tau + t)).abs() - fc;
+                let g1 = excess(&y_new, len);
+                if g1 <= 0.0 {
+                    accept(sy, st, stats, mode, y_new, len);
+                    return (len, finish_piece(p, sy, contact, regime, stats, at_stop));
+                }
+                // Break-away inside the piece: |F_req| reaches F_c.
+                let y0 = *sy;
+                let g0 = excess(&y0, 0.0);
+                let (dt, yc) = if g0 < 0.0 {
+                    illinois(
+                        |t| {
+                            let y = p.rk4(&y0, Mode::Stuck, tau, t, acc);
+                            stats.steps += 1;
+                            (excess(&y, t), y)
+                        },
+                        (0.0, g0),
+                        (len, g1, y_new),
+                        len * g0 / (g0 - g1),
+                        1e-9 * fc,
+                        24,
+                    )
+                } else {
+                    (0.0, y0)
+                };
+                accept(sy, st, stats, mode, yc, dt);
+                let f = p.required_friction(sy, acc(tau + dt));
+                *smode = Mode::Slip(-f.signum());
+                stats.friction_events += 1;
+                finish_piece(p, sy, contact, regime, stats, false);
+                (dt, true)
+            }
+        }
     }
 
     fn check(&mut self) -> Result<()> {
@@ -738,18 +1109,19 @@ pub struct SeatSim {
     fs: f64,
     dt: f64,
     n_sub: usize,
-    h: f64,
+    h_min: f64,
     last_a: Option<f64>,
 }
 
 impl SeatSim {
     /// Create a simulator at input sample rate `fs` (Hz).
     ///
-    /// The solver sub-steps each input interval into
-    /// `n = ceil((1/fs) / h_max)` RK4 steps (capped at [`MAX_SUBSTEPS`]),
-    /// `h_max = STEP_OMEGA / omega_max` from the stiffest end-stop contact
-    /// mode (about 0.36 ms for the 2DOF presets: 6 sub-steps at 500 Hz). The floor
-    /// acceleration is linear between samples inside a sample interval.
+    /// Each input interval is integrated in RK4 sub-steps chosen from the
+    /// current regime (see [`Core`] and docs/seat-models.md): one or a few per
+    /// 500 Hz sample while no end stop is touched, `ceil((1/fs) / h_max)`
+    /// (about 6 for the 2DOF presets at 500 Hz) in stop contact, never more
+    /// than [`MAX_SUBSTEPS`] per sample. The floor acceleration is linear
+    /// between samples inside a sample interval.
     ///
     /// # Errors
     /// [`Error::SampleRate`] for a non-positive or non-finite `fs`;
@@ -764,8 +1136,8 @@ impl SeatSim {
         Self::with_step_scale(model, operator_mass_kg, preload, fs, 1.0)
     }
 
-    /// As [`SeatSim::new`] with the automatic step divided by `refine`
-    /// (>= 1; 2 halves it). For convergence checks.
+    /// As [`SeatSim::new`] with every regime's step divided by `refine`
+    /// (>= 1; 2 halves them). For convergence checks.
     pub fn with_step_scale(
         model: &SeatModel,
         operator_mass_kg: f64,
@@ -786,16 +1158,18 @@ impl SeatSim {
                 message: "must be >= 1".into(),
             });
         }
-        let plant = Plant::new(model, operator_mass_kg, preload)?;
         let dt = 1.0 / fs;
-        let n_sub = ((dt / (plant.h_max() / refine)).ceil() as usize).clamp(1, MAX_SUBSTEPS);
+        let plant = Plant::new(model, operator_mass_kg, preload)?
+            .capped(dt)
+            .refined(refine);
+        let n_sub = ((dt / plant.h_max()).ceil() as usize).clamp(1, MAX_SUBSTEPS);
         let core = Core::new(plant, model.name(), 0.0);
         Ok(SeatSim {
             core,
             fs,
             dt,
             n_sub,
-            h: dt / n_sub as f64,
+            h_min: dt / MAX_SUBSTEPS as f64,
             last_a: None,
         })
     }
@@ -805,7 +1179,9 @@ impl SeatSim {
         self.fs
     }
 
-    /// RK4 sub-steps per input sample.
+    /// RK4 sub-steps per input sample in the stiffest regime (end-stop
+    /// contact); fewer are taken while no stop is touched (the steps actually
+    /// taken are in [`SeatSim::stats`]).
     pub fn substeps(&self) -> usize {
         self.n_sub
     }
@@ -841,9 +1217,7 @@ impl SeatSim {
                 Some(a0) => {
                     let slope = (a - a0) / self.dt;
                     let acc = move |tau: f64| a0 + slope * tau;
-                    for k in 0..self.n_sub {
-                        self.core.step(k as f64 * self.h, self.h, &acc)?;
-                    }
+                    self.core.step(0.0, self.dt, self.h_min, &acc)?;
                     self.core.add_contact_time(self.dt);
                 }
             }
@@ -900,41 +1274,59 @@ mod tests {
     }
 
     /// Worst relative energy drift over 20 s of free vibration from
-    /// z1 = 30 mm, z2 = -10 mm at the automatic step, and the impacts.
-    fn drift(m: &SeatModel) -> (f64, u64) {
-        let plant = Plant::new(m, 81.9, Preload::Tuned).unwrap();
-        let h = plant.h_max();
+    /// z1 = 30 mm, z2 = -10 mm, stepping by `outer` (as the streaming
+    /// simulator steps by the sample interval) with the regime steps divided
+    /// by `refine`, and the impacts.
+    fn drift(m: &SeatModel, outer: f64, refine: f64) -> (f64, u64) {
+        let plant = Plant::new(m, 81.9, Preload::Tuned)
+            .unwrap()
+            .capped(outer)
+            .refined(refine);
         let mut core = Core::new(plant, "qzs", 0.0);
         core.set_state([0.03, 0.0, -0.01, 0.0]);
         let e0 = core.plant.energy(core.state());
         let zero = |_t: f64| 0.0;
         let mut worst: f64 = 0.0;
-        for k in 0..(20.0 / h) as usize {
-            core.step(k as f64 * h, h, &zero).unwrap();
+        for k in 0..(20.0 / outer).round() as usize {
+            core.step(k as f64 * outer, outer, 0.0, &zero).unwrap();
             let e = core.plant.energy(core.state());
             worst = worst.max((e - e0).abs() / e0);
         }
         (worst, core.stats.impacts.iter().sum())
     }
 
-    /// Energy of the undamped, frictionless 2DOF QZS model (exact eq. (1)).
-    /// Without stop contact, RK4 (local error O(h^5)) at h = 0.36 ms keeps
-    /// the drift over ~56 000 steps at ~4e-9: tolerance 1e-7.
+    /// Energy of the undamped, frictionless 2DOF QZS model (exact eq. (1))
+    /// stepped by 2 ms (a 500 Hz sample), i.e. at the free-regime step
+    /// `STEP_OMEGA / max |Im lambda|` (the fastest free mode, ~45 rad/s, the
+    /// suspension mass on both springs): RK4 conserves it to 1e-6 (measured
+    /// 1.2e-7), and the drift falls as h^4 (RK4 is 4th order): halving the
+    /// step divides it by more than 10.
     #[test]
     fn energy_conserved_undamped_frictionless() {
-        let (d, imp) = drift(&undamped_qzs(1.0));
+        let m = undamped_qzs(1.0);
+        let (d, imp) = drift(&m, 2e-3, 1.0);
+        let (d2, _) = drift(&m, 2e-3, 2.0);
+        eprintln!("energy drift {d:e}, half step {d2:e}");
         assert_eq!(imp, 0);
-        assert!(d < 1e-7, "energy drift {d:e}");
+        assert!(d < 1e-6, "energy drift {d:e}");
+        assert!(d2 < d / 10.0, "not 4th order: {d:e} -> {d2:e}");
     }
 
     /// With 25 mm travel the same motion hits the (undamped) stops about 600
-    /// times; contact onsets are event-located, and the drift measured is
-    /// ~1e-3 (4th order: 1.3e-5 at h/4). Tolerance 3e-3.
+    /// times; onsets and releases are located to 1e-9 m and the contact
+    /// regime takes the small stop-contact step. Drift measured 1.0e-4
+    /// (1.0e-3 before releases were located); tolerance 1e-3. It falls as
+    /// h^4 or faster: a quarter step divides it by more than 100 (measured
+    /// 1.1e-7).
     #[test]
     fn energy_conserved_with_stop_impacts() {
-        let (d, imp) = drift(&undamped_qzs(0.025));
+        let m = undamped_qzs(0.025);
+        let (d, imp) = drift(&m, 2e-3, 1.0);
+        let (d4, imp4) = drift(&m, 2e-3, 4.0);
+        eprintln!("energy drift {d:e} ({imp} impacts), quarter step {d4:e} ({imp4})");
         assert!(imp > 100, "stops must be exercised ({imp})");
-        assert!(d < 3e-3, "energy drift {d:e}");
+        assert!(d < 1e-3, "energy drift {d:e}");
+        assert!(d4 < d / 100.0, "{d:e} -> {d4:e}");
     }
 
     /// Same with a damper: energy must decrease (a test that the check above
@@ -949,7 +1341,7 @@ mod tests {
         let e0 = core.plant.energy(core.state());
         let zero = |_t: f64| 0.0;
         for k in 0..(5.0 / h) as usize {
-            core.step(k as f64 * h, h, &zero).unwrap();
+            core.step(k as f64 * h, h, 0.0, &zero).unwrap();
         }
         assert!(core.plant.energy(core.state()) < 0.5 * e0);
     }

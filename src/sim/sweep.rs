@@ -260,29 +260,29 @@ fn numerical_point(plant: &Plant, name: &str, f: f64, x: f64, opt: &SweepOptions
     let w = 2.0 * PI * f;
     let period = 1.0 / f;
     let refine = opt.step_refine.max(1.0);
-    // Steps per cycle: from the model's step criterion, capped like the
-    // streaming sub-steps (a model needing more may then fail as unstable).
-    let n = ((period / (plant.h_max() / refine))
-        .ceil()
-        .min(MAX_STEPS_PER_CYCLE as f64) as usize)
-        .max(opt.min_steps_per_cycle)
-        .max(8);
+    // Sampling grid: the DFT is taken at every grid point; each grid step is
+    // integrated in sub-steps chosen from the regime (Core::step), at most
+    // MAX_STEPS_PER_CYCLE per cycle. Refining halves both.
+    let n =
+        ((opt.min_steps_per_cycle.max(8) as f64 * refine).ceil() as usize).min(MAX_STEPS_PER_CYCLE);
     let h = period / n as f64;
+    let h_min = period / MAX_STEPS_PER_CYCLE as f64;
+    let plant = plant.clone().refined(refine);
     let aw = w * w * x;
     let acc = move |t: f64| -aw * (w * t).cos();
-    let mut core = Core::new(plant.clone(), name, acc(0.0));
+    let mut core = Core::new(plant, name, acc(0.0));
     let mut k: u64 = 0;
     let settle = opt
         .settle_min_cycles
         .max((opt.settle_s * f).ceil() as usize);
     for _ in 0..settle * n {
-        core.step(k as f64 * h, h, &acc)?;
+        core.step(k as f64 * h, h, h_min, &acc)?;
         k += 1;
     }
     let wcycles = opt
         .window_min_cycles
         .max((opt.window_s * f).ceil() as usize);
-    let two = plant.is_two_dof();
+    let two = core.plant.is_two_dof();
     let mut prev: Option<f64> = None;
     let mut result = (0.0, 0.0, 0u64, 0.0);
     for _ in 0..opt.max_windows.max(1) {
@@ -290,7 +290,7 @@ fn numerical_point(plant: &Plant, name: &str, f: f64, x: f64, opt: &SweepOptions
         let imp0: u64 = core.stats.impacts.iter().sum();
         let stuck0 = core.stats.stuck_time_s;
         for _ in 0..wcycles * n {
-            core.step(k as f64 * h, h, &acc)?;
+            core.step(k as f64 * h, h, h_min, &acc)?;
             k += 1;
             let t = k as f64 * h;
             let (cs, sn) = ((w * t).cos(), (w * t).sin());
@@ -330,7 +330,7 @@ fn numerical_point(plant: &Plant, name: &str, f: f64, x: f64, opt: &SweepOptions
         tr_branches: Vec::new(),
         impacts: result.2,
         // Snap the accumulated-time rounding (~1e-12) to exact 0 / 1.
-        stuck_fraction: plant.fc.map(|_| {
+        stuck_fraction: core.plant.fc.map(|_| {
             let s = result.3.clamp(0.0, 1.0);
             if s > 1.0 - 1e-9 {
                 1.0
