@@ -9,6 +9,7 @@
 //! Summation is strictly sequential per sample, so results are bit-identical
 //! whatever block sizes the source delivers.
 
+pub mod iso2631_5;
 pub mod spectrum;
 
 use serde::Serialize;

@@ -375,7 +375,7 @@ fn fit_grid(a: &AnalogSection, fs: f64, f_emph: f64) -> (Vec<f64>, Vec<f64>, Vec
 /// follow an analog slope all the way to Nyquist (its response flattens
 /// there), and an unweighted fit would spread that unavoidable error into
 /// the assessment band (measured: 0.04 dB at 80 Hz for fs = 20 kHz).
-fn design_section(a: &AnalogSection, fs: f64, f_emph: f64) -> Result<Sos> {
+pub(crate) fn design_section(a: &AnalogSection, fs: f64, f_emph: f64) -> Result<Sos> {
     let poles = digital_poles(a.den, fs)?;
     let a1 = -(poles[0] + poles[1]).re;
     let a2 = (poles[0] * poles[1]).re;

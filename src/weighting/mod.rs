@@ -111,6 +111,7 @@ mod filter;
 
 pub use accuracy::{band_deviation_db, worst_deviation_db, BandDeviation};
 pub use bands::{third_octave_bands, ThirdOctave};
+pub(crate) use design::design_section;
 pub use design::{Sos, SosPlan, MAX_SECTIONS};
 pub use fft::weight_fft;
 pub use filter::SosFilter;
