@@ -9,7 +9,9 @@
 //! Summation is strictly sequential per sample, so results are bit-identical
 //! whatever block sizes the source delivers.
 
+pub mod comfort;
 pub mod iso2631_5;
+pub mod msdv;
 pub mod spectrum;
 
 use serde::Serialize;
