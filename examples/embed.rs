@@ -38,7 +38,12 @@ fn main() -> wbv::Result<()> {
     for r in &c.results {
         println!(
             "{:<11} {:>5} kg: SEAT {:.2}, A(8) {:.3} ({} axis), impacts {}",
-            r.seat, r.mass_kg, r.seat_factor, r.a8, r.a8_axis, r.endstop_impacts
+            r.seat,
+            r.mass_kg,
+            r.seat_factor,
+            r.a8,
+            wbv::report::axis_or_dash(r.a8_axis),
+            r.endstop_impacts
         );
     }
 

@@ -14,8 +14,12 @@ use crate::exposure::{
     self, AxisExposureInput, CombinationRule, Exposure, Limits, Operation, K_COMFORT, K_HEALTH,
 };
 use crate::metrics::spectrum::{BandSpectrum, SpectrumAccumulator};
-use crate::metrics::{AxisAccumulator, AxisMetrics, RunningMethod, DEFAULT_TAU_S};
-use crate::signal::{Axis, Block, Source};
+use crate::metrics::{
+    AxisAccumulator, AxisMetrics, RunningMethod, CREST_FACTOR_LIMIT, DEFAULT_TAU_S,
+    MTVV_RATIO_LIMIT, VDV_RATIO_LIMIT,
+};
+pub use crate::signal::Axis;
+use crate::signal::{Block, Source};
 use crate::weighting::{self, SosPlan, Weighting};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -104,6 +108,114 @@ impl InputInfo {
     }
 }
 
+/// An ISO 2631-1 advisory on one axis: the basic r.m.s. evaluation may
+/// not be enough. Serialised as its [`Display`](std::fmt::Display) text (the
+/// strings of earlier versions); read back from that text, an unrecognised
+/// string becomes [`Advisory::Other`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum Advisory {
+    /// Crest factor above 9 (ISO 2631-1 6.2.1): the basic method may underestimate.
+    CrestFactor { crest_factor: f64 },
+    /// MTVV/a_w above 1.5 (ISO 2631-1 6.3.3, eq. (6)): report MTVV as well.
+    MtvvRatio { ratio: f64 },
+    /// VDV/(a_w T^1/4) above 1.75 (ISO 2631-1 6.3.3, eq. (7)): report VDV as well.
+    VdvRatio { ratio: f64 },
+    /// Any other advisory (from another stage, or an older JSON file).
+    Other(String),
+}
+
+const CREST_TEXT: &str = "crest factor ";
+const MTVV_TEXT: &str = "MTVV/a_w = ";
+const VDV_TEXT: &str = "VDV/(a_w T^1/4) = ";
+
+impl Advisory {
+    /// The ISO 2631-1 6.2.1 / 6.3.3 advisories of one axis's metrics (empty
+    /// when none applies). Each fires strictly above its limit.
+    pub fn of_metrics(m: &AxisMetrics) -> Vec<Advisory> {
+        let mut v = Vec::new();
+        if m.crest_factor > CREST_FACTOR_LIMIT {
+            v.push(Advisory::CrestFactor {
+                crest_factor: m.crest_factor,
+            });
+        }
+        if m.mtvv_ratio > MTVV_RATIO_LIMIT {
+            v.push(Advisory::MtvvRatio {
+                ratio: m.mtvv_ratio,
+            });
+        }
+        if m.vdv_ratio > VDV_RATIO_LIMIT {
+            v.push(Advisory::VdvRatio { ratio: m.vdv_ratio });
+        }
+        v
+    }
+
+    /// Machine-readable kind: `crest_factor`, `mtvv_ratio`, `vdv_ratio`, `other`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Advisory::CrestFactor { .. } => "crest_factor",
+            Advisory::MtvvRatio { .. } => "mtvv_ratio",
+            Advisory::VdvRatio { .. } => "vdv_ratio",
+            Advisory::Other(_) => "other",
+        }
+    }
+}
+
+impl std::fmt::Display for Advisory {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Advisory::CrestFactor { crest_factor } => write!(
+                f,
+                "{CREST_TEXT}{crest_factor:.1} > {CREST_FACTOR_LIMIT}: the basic r.m.s. method may underestimate (ISO 2631-1 6.2.1); use VDV/MTVV"
+            ),
+            Advisory::MtvvRatio { ratio } => write!(
+                f,
+                "{MTVV_TEXT}{ratio:.2} > {MTVV_RATIO_LIMIT} (ISO 2631-1 6.3.3, eq. (6)): report MTVV as well as a_w"
+            ),
+            Advisory::VdvRatio { ratio } => write!(
+                f,
+                "{VDV_TEXT}{ratio:.2} > {VDV_RATIO_LIMIT} (ISO 2631-1 6.3.3, eq. (7)): report VDV as well as a_w"
+            ),
+            Advisory::Other(s) => f.write_str(s),
+        }
+    }
+}
+
+impl std::str::FromStr for Advisory {
+    type Err = std::convert::Infallible;
+    /// Read the text written by `Display` (values to its printed precision).
+    fn from_str(s: &str) -> std::result::Result<Self, Self::Err> {
+        let num = |rest: &str| {
+            rest.split_whitespace()
+                .next()
+                .and_then(|t| t.parse::<f64>().ok())
+        };
+        let parsed = if let Some(r) = s.strip_prefix(CREST_TEXT) {
+            num(r).map(|crest_factor| Advisory::CrestFactor { crest_factor })
+        } else if let Some(r) = s.strip_prefix(MTVV_TEXT) {
+            num(r).map(|ratio| Advisory::MtvvRatio { ratio })
+        } else if let Some(r) = s.strip_prefix(VDV_TEXT) {
+            num(r).map(|ratio| Advisory::VdvRatio { ratio })
+        } else {
+            None
+        };
+        Ok(parsed.unwrap_or_else(|| Advisory::Other(s.to_string())))
+    }
+}
+
+impl Serialize for Advisory {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+impl<'de> Deserialize<'de> for Advisory {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        Ok(s.parse()
+            .unwrap_or_else(|e: std::convert::Infallible| match e {}))
+    }
+}
+
 /// Result of one axis.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct AxisResult {
@@ -114,8 +226,8 @@ pub struct AxisResult {
     /// All clause-6 metrics.
     #[serde(flatten)]
     pub metrics: AxisMetrics,
-    /// Advisories (crest factor, ratio flags).
-    pub advisories: Vec<String>,
+    /// Advisories (crest factor, ratio flags), serialised as text.
+    pub advisories: Vec<Advisory>,
     /// 1 s linear running r.m.s., one value per second (only with history).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub running_rms_1s: Option<Vec<f32>>,
@@ -140,11 +252,12 @@ pub struct VectorSum {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Analysis {
     pub input: InputInfo,
-    /// Per-axis results keyed `"x"`, `"y"`, `"z"`.
-    pub axes: BTreeMap<String, AxisResult>,
+    /// Per-axis results keyed `"x"`, `"y"`, `"z"` (index with `&Axis::Z`,
+    /// or `"z"`, or use [`Analysis::axis`]).
+    pub axes: BTreeMap<Axis, AxisResult>,
     pub vector_sum: VectorSum,
-    /// Axis with the highest k a_w.
-    pub dominant_axis: String,
+    /// Axis with the highest k a_w (null when no axis).
+    pub dominant_axis: Option<Axis>,
     pub exposure: Exposure,
     /// `"iir"` or `"fft"`.
     pub method: Method,
@@ -159,11 +272,16 @@ impl Analysis {
         operation_from_axes(&self.axes, name, duration_s)
     }
 
-    /// All advisories of all axes, prefixed with the axis.
-    pub fn advisories(&self) -> Vec<String> {
+    /// The result of one axis, if analysed.
+    pub fn axis(&self, axis: Axis) -> Option<&AxisResult> {
+        self.axes.get(&axis)
+    }
+
+    /// All advisories of all axes with their axis.
+    pub fn advisories(&self) -> Vec<(Axis, &Advisory)> {
         self.axes
             .iter()
-            .flat_map(|(a, r)| r.advisories.iter().map(move |m| format!("{a}: {m}")))
+            .flat_map(|(&a, r)| r.advisories.iter().map(move |m| (a, m)))
             .collect()
     }
 }
@@ -397,11 +515,11 @@ impl AnalysisSink {
 
             let spectrum = chain.spectrum.as_ref().map(|s| s.finish(w));
             axes.insert(
-                Axis::ALL[i].name().to_string(),
+                Axis::ALL[i],
                 AxisResult {
                     weighting: w.to_string(),
                     k: opts.k[i],
-                    advisories: metrics.advisories(),
+                    advisories: Advisory::of_metrics(&metrics),
                     running_rms_1s: chain.acc.history().map(|h| h.to_vec()),
                     spectrum,
                     metrics,
@@ -422,13 +540,13 @@ impl Analysis {
     /// As [`exposure::assess`].
     pub fn from_axes(
         input: InputInfo,
-        axes: BTreeMap<String, AxisResult>,
+        axes: BTreeMap<Axis, AxisResult>,
         opts: &AnalysisOptions,
     ) -> Result<Analysis> {
         let mut aw = [0.0; 3];
         let mut kaw = [None; 3];
         for a in Axis::ALL {
-            if let Some(r) = axes.get(a.name()) {
+            if let Some(r) = axes.get(&a) {
                 aw[a.index()] = r.metrics.aw;
                 kaw[a.index()] = Some(r.k * r.metrics.aw);
             }
@@ -441,8 +559,7 @@ impl Analysis {
                     .partial_cmp(&kaw[b])
                     .unwrap_or(std::cmp::Ordering::Equal)
             })
-            .map(|i| Axis::ALL[i].name().to_string())
-            .unwrap_or_default();
+            .map(|i| Axis::ALL[i]);
         let op = operation_from_axes(&axes, &input.path, opts.exposure_s);
         let exposure = exposure::assess(&[op], CombinationRule::PerAxis, opts.limits)?;
         Ok(Analysis {
@@ -463,13 +580,13 @@ impl Analysis {
 
 /// One operation of `duration_s` from per-axis results.
 fn operation_from_axes(
-    axes: &BTreeMap<String, AxisResult>,
+    axes: &BTreeMap<Axis, AxisResult>,
     name: &str,
     duration_s: f64,
 ) -> Operation {
     let mut out = [None; 3];
     for a in Axis::ALL {
-        if let Some(r) = axes.get(a.name()) {
+        if let Some(r) = axes.get(&a) {
             out[a.index()] = Some(AxisExposureInput {
                 k: r.k,
                 aw: r.metrics.aw,
@@ -600,4 +717,75 @@ pub fn analyze_source_threaded(
     })?;
     let samples = sink.samples();
     sink.finish(InputInfo::new(label, fs, samples))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn metrics(cf: f64, mtvv_ratio: f64, vdv_ratio: f64) -> AxisMetrics {
+        AxisMetrics {
+            samples: 1,
+            duration_s: 1.0,
+            aw: 1.0,
+            vdv: 1.0,
+            mtvv: 1.0,
+            mtvv_linear: 1.0,
+            mtvv_exponential: 1.0,
+            mtvv_time_s: 1.0,
+            peak_weighted: 1.0,
+            crest_factor: cf,
+            peak: 1.0,
+            unweighted_rms: 1.0,
+            mean: 0.0,
+            evdv: 1.0,
+            mtvv_ratio,
+            vdv_ratio,
+        }
+    }
+
+    #[test]
+    fn each_advisory_fires_strictly_above_its_limit() {
+        // ISO 2631-1 6.2.1 (crest factor 9), 6.3.3 eq. (6) 1.5 and eq. (7) 1.75
+        assert!(Advisory::of_metrics(&metrics(9.0, 1.5, 1.75)).is_empty());
+        assert_eq!(
+            Advisory::of_metrics(&metrics(9.01, 1.0, 1.0)),
+            vec![Advisory::CrestFactor { crest_factor: 9.01 }]
+        );
+        assert_eq!(
+            Advisory::of_metrics(&metrics(1.0, 1.51, 1.0)),
+            vec![Advisory::MtvvRatio { ratio: 1.51 }]
+        );
+        assert_eq!(
+            Advisory::of_metrics(&metrics(1.0, 1.0, 1.76)),
+            vec![Advisory::VdvRatio { ratio: 1.76 }]
+        );
+        assert_eq!(Advisory::of_metrics(&metrics(12.0, 2.0, 2.0)).len(), 3);
+    }
+
+    #[test]
+    fn advisories_round_trip_through_their_text() {
+        for a in [
+            Advisory::CrestFactor { crest_factor: 12.5 },
+            Advisory::MtvvRatio { ratio: 1.75 },
+            Advisory::VdvRatio { ratio: 2.25 },
+            Advisory::Other("clipping at 3.2 s".into()),
+        ] {
+            let json = serde_json::to_string(&a).unwrap();
+            assert!(json.starts_with('"'), "{json}");
+            let back: Advisory = serde_json::from_str(&json).unwrap();
+            assert_eq!(back, a, "{json}");
+        }
+    }
+
+    #[test]
+    fn axis_keys_serialise_lower_case() {
+        let mut m = BTreeMap::new();
+        m.insert(Axis::Z, 1);
+        m.insert(Axis::X, 2);
+        assert_eq!(serde_json::to_string(&m).unwrap(), r#"{"x":2,"z":1}"#);
+        let back: BTreeMap<Axis, i32> = serde_json::from_str(r#"{"x":2,"z":1}"#).unwrap();
+        assert_eq!(back, m);
+        assert_eq!(m["z"], m[&Axis::Z]);
+    }
 }

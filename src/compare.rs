@@ -16,7 +16,7 @@
 //! SEAT value (ISO 10326-1:2016, 3.x "seat effective amplitude
 //! transmissibility"): a_w of the seat-top z over a_w of the floor z, both Wk.
 
-use crate::analysis::{Analysis, AnalysisOptions, AnalysisSink, AxisResult, InputInfo};
+use crate::analysis::{Analysis, AnalysisOptions, AnalysisSink, Axis, AxisResult, InputInfo};
 use crate::error::{Error, Result};
 use crate::exposure::{Status, TimeTo};
 use crate::seat::{Preload, SeatModel};
@@ -114,6 +114,65 @@ impl Job {
     }
 }
 
+/// A note on a comparison or one of its results. Serialised as its
+/// [`Display`](std::fmt::Display) text.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Note {
+    /// Seat-top x and y are the floor's: the seat models are vertical.
+    HorizontalFromFloor,
+    /// A horizontal axis sets the daily A(8) of a seat result.
+    HorizontalDominates { axis: Axis },
+    /// The seat hit its end stops (counts per stage).
+    EndStopImpacts {
+        total: u64,
+        cushion: u64,
+        suspension: u64,
+    },
+    /// The floor z is high-passed before the seat models.
+    DcBlock { corner_hz: f64 },
+    /// The preload setting of the comparison.
+    Preload(Preload),
+    /// On the floor a horizontal axis sets the daily A(8).
+    FloorHorizontalDominates { axis: Axis, a8: f64 },
+}
+
+impl std::fmt::Display for Note {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Note::HorizontalFromFloor => f.write_str(
+                "seat-top x and y are the floor x and y: the seat models are vertical",
+            ),
+            Note::HorizontalDominates { axis } => write!(
+                f,
+                "the daily A(8) is set by the {axis} axis (1.4 a_w{axis} > a_wz): a vertical cushion cannot lower it"
+            ),
+            Note::EndStopImpacts {
+                total,
+                cushion,
+                suspension,
+            } => write!(
+                f,
+                "{total} end-stop impacts (cushion {cushion}, suspension {suspension}): the travel is used up"
+            ),
+            Note::DcBlock { corner_hz } => write!(
+                f,
+                "floor z is high-passed at {corner_hz} Hz (first order) before the seat models to remove gravity and drift"
+            ),
+            Note::Preload(p) => write!(f, "preload {p}: {}", p.describe()),
+            Note::FloorHorizontalDominates { axis, a8 } => write!(
+                f,
+                "on the floor the {axis} axis sets the daily A(8): a vertical cushion cannot lower the daily value below {a8:.3} m/s^2"
+            ),
+        }
+    }
+}
+
+impl Serialize for Note {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
 /// Percentage changes against the stock seat at the same mass and preload.
 #[derive(Debug, Clone, Copy, Serialize, PartialEq)]
 pub struct Change {
@@ -132,17 +191,17 @@ pub struct SeatResult {
     pub mass_kg: f64,
     pub preload: Preload,
     /// Seat-top axes: z simulated, x and y taken from the floor.
-    pub axes: BTreeMap<String, AxisResult>,
+    pub axes: BTreeMap<Axis, AxisResult>,
     /// SEAT value: seat-top a_wz / floor a_wz (ISO 10326-1).
     pub seat_factor: f64,
     /// Seat-top VDV_z / floor VDV_z.
     pub vdv_ratio: f64,
     /// Daily A(8), m/s^2, and its axis.
     pub a8: f64,
-    pub a8_axis: String,
+    pub a8_axis: Option<Axis>,
     /// Daily VDV, m/s^1.75, and its axis.
     pub vdv: f64,
-    pub vdv_axis: String,
+    pub vdv_axis: Option<Axis>,
     /// Hours of this exposure to reach the EAV / ELV (A(8), VDV).
     pub time_to_eav_h: TimeTo,
     pub time_to_elv_h: TimeTo,
@@ -162,7 +221,7 @@ pub struct SeatResult {
     pub horizontal_dominates: bool,
     /// The full seat-top analysis (exposure details).
     pub analysis: Analysis,
-    pub notes: Vec<String>,
+    pub notes: Vec<Note>,
 }
 
 /// Result of a comparison. Renderers only read this.
@@ -174,7 +233,7 @@ pub struct Comparison {
     pub seats: Vec<String>,
     pub masses_kg: Vec<f64>,
     pub preload: Preload,
-    pub notes: Vec<String>,
+    pub notes: Vec<Note>,
 }
 
 impl Comparison {
@@ -286,7 +345,7 @@ pub fn compare_source(
     let label = source.label();
     let input = InputInfo::new(label.clone(), fs, samples);
     let floor = floor_sink.finish(input.clone())?;
-    let floor_z = floor.axes.get("z").map(|r| r.metrics.clone());
+    let floor_z = floor.axis(Axis::Z).map(|r| r.metrics.clone());
     let mut results = Vec::with_capacity(jobs.len());
     for job in jobs {
         let seat_name = opts.seats[job.seat].name().to_string();
@@ -297,40 +356,34 @@ pub fn compare_source(
             ..input.clone()
         })?;
         let mut axes = BTreeMap::new();
-        for a in ["x", "y"] {
-            if let Some(r) = floor.axes.get(a) {
-                axes.insert(a.to_string(), r.clone());
+        for a in [Axis::X, Axis::Y] {
+            if let Some(r) = floor.axis(a) {
+                axes.insert(a, r.clone());
             }
         }
         let z = z_only
-            .axes
-            .get("z")
+            .axis(Axis::Z)
             .cloned()
             .ok_or_else(|| Error::input("seat-top z missing"))?;
-        axes.insert("z".to_string(), z);
+        let seat_z = z.metrics.clone();
+        axes.insert(Axis::Z, z);
         let analysis = Analysis::from_axes(z_only.input.clone(), axes.clone(), &opts.analysis)?;
         let e = &analysis.exposure;
         let (seat_factor, vdv_ratio) = match &floor_z {
-            Some(f) if f.aw > 0.0 && f.vdv > 0.0 => {
-                (axes["z"].metrics.aw / f.aw, axes["z"].metrics.vdv / f.vdv)
-            }
+            Some(f) if f.aw > 0.0 && f.vdv > 0.0 => (seat_z.aw / f.aw, seat_z.vdv / f.vdv),
             _ => (f64::NAN, f64::NAN),
         };
-        let horizontal_dominates = e.a8_axis != "z";
-        let mut notes = vec![
-            "seat-top x and y are the floor x and y: the seat models are vertical".to_string(),
-        ];
-        if horizontal_dominates {
-            notes.push(format!(
-                "the daily A(8) is set by the {} axis (1.4 a_w{} > a_wz): a vertical cushion cannot lower it",
-                e.a8_axis, e.a8_axis
-            ));
+        let horizontal_dominates = matches!(e.a8_axis, Some(Axis::X | Axis::Y));
+        let mut notes = vec![Note::HorizontalFromFloor];
+        if let (true, Some(axis)) = (horizontal_dominates, e.a8_axis) {
+            notes.push(Note::HorizontalDominates { axis });
         }
         if impacts > 0 {
-            notes.push(format!(
-                "{impacts} end-stop impacts (cushion {}, suspension {}): the travel is used up",
-                stats.impacts[0], stats.impacts[1]
-            ));
+            notes.push(Note::EndStopImpacts {
+                total: impacts,
+                cushion: stats.impacts[0],
+                suspension: stats.impacts[1],
+            });
         }
         results.push(SeatResult {
             seat: seat_name,
@@ -339,9 +392,9 @@ pub fn compare_source(
             seat_factor,
             vdv_ratio,
             a8: e.a8,
-            a8_axis: e.a8_axis.clone(),
+            a8_axis: e.a8_axis,
             vdv: e.vdv,
-            vdv_axis: e.vdv_axis.clone(),
+            vdv_axis: e.vdv_axis,
             time_to_eav_h: e.time_to_eav_h,
             time_to_elv_h: e.time_to_elv_h,
             status: e.status,
@@ -360,7 +413,7 @@ pub fn compare_source(
     let stock: Vec<(f64, f64, f64, f64)> = results
         .iter()
         .filter(|r| r.seat == STOCK_SEAT)
-        .map(|r| (r.mass_kg, r.a8, r.vdv, r.axes["z"].metrics.aw))
+        .map(|r| (r.mass_kg, r.a8, r.vdv, r.axes[&Axis::Z].metrics.aw))
         .collect();
     for r in &mut results {
         if r.seat == STOCK_SEAT {
@@ -377,30 +430,22 @@ pub fn compare_source(
             r.change_vs_stock = Some(Change {
                 a8_pct: pct(r.a8, a8),
                 vdv_pct: pct(r.vdv, vdv),
-                aw_z_pct: pct(r.axes["z"].metrics.aw, aw),
+                aw_z_pct: pct(r.axes[&Axis::Z].metrics.aw, aw),
             });
         }
     }
     let mut notes = vec![
-        "seat models are vertical; seat-top x and y are taken from the floor".to_string(),
-        format!("floor z is high-passed at {DC_BLOCK_HZ} Hz (first order) before the seat models to remove gravity and drift"),
-        format!(
-            "preload {}: {}",
-            match opts.preload {
-                Preload::Tuned => "tuned",
-                Preload::Fixed => "fixed",
-            },
-            match opts.preload {
-                Preload::Tuned => "each operator mass sits at the point of lowest stiffness (paper Fig. 17)",
-                Preload::Fixed => "set for 81.9 kg; other masses shift along the nonlinear force curve",
-            }
-        ),
+        Note::HorizontalFromFloor,
+        Note::DcBlock {
+            corner_hz: DC_BLOCK_HZ,
+        },
+        Note::Preload(opts.preload),
     ];
-    if floor.exposure.a8_axis != "z" {
-        notes.push(format!(
-            "on the floor the {} axis sets the daily A(8): a vertical cushion cannot lower the daily value below {:.3} m/s^2",
-            floor.exposure.a8_axis, floor.exposure.a8
-        ));
+    if let Some(axis @ (Axis::X | Axis::Y)) = floor.exposure.a8_axis {
+        notes.push(Note::FloorHorizontalDominates {
+            axis,
+            a8: floor.exposure.a8,
+        });
     }
     Ok(Comparison {
         floor,

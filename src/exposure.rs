@@ -11,6 +11,7 @@
 //! highest axis), as the Directive and CVWR Schedule 2 state; the vector sum of
 //! ISO 2631-1 eq. (10) is *not* the basis of A(8).
 
+use crate::signal::Axis;
 use serde::{Deserialize, Serialize};
 
 /// Reference duration T0 of A(8), s (2002/44/EC Annex B.1).
@@ -37,8 +38,11 @@ pub const K_HEALTH: [f64; 3] = [1.4, 1.4, 1.0];
 /// Comfort multiplying factors k for x, y, z (seat surface, ISO 2631-1 8.2.2).
 pub const K_COMFORT: [f64; 3] = [1.0, 1.0, 1.0];
 
-/// Position of a daily value against the action and limit values.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+/// Position of a daily value against the action and limit values. Statuses
+/// order by severity (`BelowEav < EavToElv < AboveElv`), so the worse of two
+/// is their `max`. JSON and CSV spell them `below_eav`, `eav_to_elv`,
+/// `above_elv`; tables print the [`Display`](std::fmt::Display) label.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Status {
     /// Below the exposure action value.
@@ -69,10 +73,32 @@ impl Status {
             Status::AboveElv => "above ELV",
         }
     }
+
+    /// The serde (JSON, CSV) spelling: `below_eav`, `eav_to_elv`, `above_elv`.
+    pub fn key(self) -> &'static str {
+        match self {
+            Status::BelowEav => "below_eav",
+            Status::EavToElv => "eav_to_elv",
+            Status::AboveElv => "above_elv",
+        }
+    }
+
+    /// At or above the exposure action value (includes above the ELV).
+    pub fn at_or_above_eav(self) -> bool {
+        self >= Status::EavToElv
+    }
 }
 
-/// Position relative to the ISO 2631-1 Annex B health guidance caution zone.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+impl std::fmt::Display for Status {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.label())
+    }
+}
+
+/// Position relative to the ISO 2631-1 Annex B health guidance caution zone
+/// (ordered: below < caution < above). JSON/CSV: `below_zone`,
+/// `caution_zone`, `above_zone`; tables print the label.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum HealthZone {
     /// Below the zone: health effects not clearly documented.
@@ -84,7 +110,27 @@ pub enum HealthZone {
 }
 
 impl HealthZone {
-    fn classify(v: f64, (lo, hi): (f64, f64)) -> HealthZone {
+    /// Short text for tables.
+    pub fn label(self) -> &'static str {
+        match self {
+            HealthZone::BelowZone => "below the caution zone",
+            HealthZone::CautionZone => "in the caution zone",
+            HealthZone::AboveZone => "above the caution zone",
+        }
+    }
+
+    /// The serde (JSON, CSV) spelling.
+    pub fn key(self) -> &'static str {
+        match self {
+            HealthZone::BelowZone => "below_zone",
+            HealthZone::CautionZone => "caution_zone",
+            HealthZone::AboveZone => "above_zone",
+        }
+    }
+
+    /// Zone of `v` against the bounds `(lo, hi)` of ISO 2631-1 Annex B
+    /// (inside the zone from `lo` to `hi` inclusive; NaN fails closed, above).
+    pub fn classify(v: f64, (lo, hi): (f64, f64)) -> HealthZone {
         if v.is_nan() || v > hi {
             HealthZone::AboveZone
         } else if v >= lo {
@@ -92,6 +138,12 @@ impl HealthZone {
         } else {
             HealthZone::BelowZone
         }
+    }
+}
+
+impl std::fmt::Display for HealthZone {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.label())
     }
 }
 
@@ -149,15 +201,29 @@ pub struct Exposure {
     pub exposure_time_h: f64,
     /// Daily A(8), m/s^2 (highest axis).
     pub a8: f64,
-    /// Axis of the daily A(8).
-    pub a8_axis: String,
-    /// A(8) per axis (null for absent axes).
+    /// Axis of the daily A(8); null when no axis or when several axes set it
+    /// (dominant-per-operation over operations dominated by different axes:
+    /// see `a8_axes`).
+    pub a8_axis: Option<Axis>,
+    /// Every axis that contributes to the daily A(8): one for the per-axis
+    /// rule, the dominant axes of the operations for dominant-per-operation.
+    #[serde(default)]
+    pub a8_axes: Vec<Axis>,
+    /// A(8) per axis (null for absent axes). Per-axis rule: each axis
+    /// combined over the operations. Dominant-per-operation: each axis's part
+    /// of the daily value, sqrt(sum of A(8)_i^2 over the operations it
+    /// dominates), 0 for an axis present but never dominant; their root sum
+    /// of squares is the daily A(8).
     pub a8_per_axis: [Option<f64>; 3],
     /// Daily VDV, m/s^1.75 (highest axis).
     pub vdv: f64,
-    /// Axis of the daily VDV.
-    pub vdv_axis: String,
-    /// Daily VDV per axis.
+    /// Axis of the daily VDV (null when none or mixed, see `vdv_axes`).
+    pub vdv_axis: Option<Axis>,
+    /// Every axis that contributes to the daily VDV.
+    #[serde(default)]
+    pub vdv_axes: Vec<Axis>,
+    /// Daily VDV per axis (null for absent axes; as `a8_per_axis`, with
+    /// fourth powers for dominant-per-operation).
     pub vdv_per_axis: [Option<f64>; 3],
     /// Hours of this exposure to reach the EAV: `{"a8", "vdv"}`.
     pub time_to_eav_h: TimeTo,
@@ -256,19 +322,42 @@ impl CombinationRule {
     }
 }
 
-const AXES: [&str; 3] = ["x", "y", "z"];
-
-fn max_axis(v: &[Option<f64>; 3]) -> (f64, String) {
-    let mut best: Option<(f64, usize)> = None;
-    for (i, x) in v.iter().enumerate() {
-        if let Some(x) = *x {
+/// Highest present value and its axis (the first on a tie; 0 and None when
+/// no axis is present).
+fn max_axis(v: &[Option<f64>; 3]) -> (f64, Option<Axis>) {
+    let mut best: Option<(f64, Axis)> = None;
+    for a in Axis::ALL {
+        if let Some(x) = v[a.index()] {
             if best.is_none_or(|(b, _)| x > b) {
-                best = Some((x, i));
+                best = Some((x, a));
             }
         }
     }
-    best.map(|(b, i)| (b, AXES[i].to_string()))
-        .unwrap_or((0.0, "-".into()))
+    best.map(|(b, a)| (b, Some(a))).unwrap_or((0.0, None))
+}
+
+/// Text of an axis set for tables: `z`, `mixed (x, z)` or `-`.
+pub fn axis_label(axis: Option<Axis>, axes: &[Axis]) -> String {
+    match (axis, axes.len()) {
+        (Some(a), _) => a.to_string(),
+        (None, 0) => "-".into(),
+        (None, _) => format!(
+            "mixed ({})",
+            axes.iter().map(|a| a.name()).collect::<Vec<_>>().join(", ")
+        ),
+    }
+}
+
+impl Exposure {
+    /// Table label of the A(8) axis (`z`, `mixed (x, z)`, `-`).
+    pub fn a8_axis_label(&self) -> String {
+        axis_label(self.a8_axis, &self.a8_axes)
+    }
+
+    /// Table label of the VDV axis.
+    pub fn vdv_axis_label(&self) -> String {
+        axis_label(self.vdv_axis, &self.vdv_axes)
+    }
 }
 
 /// Daily exposure from one or more operations.
@@ -337,27 +426,32 @@ pub fn assess(ops: &[Operation], rule: CombinationRule, limits: Limits) -> crate
             (a8s, vdvs, a, aa, v, va)
         }
         CombinationRule::DominantPerOperation => {
-            let mut sa = 0.0;
-            let mut sv = 0.0;
-            let mut a8s = [None; 3];
-            let mut vdvs = [None; 3];
+            // each operation contributes its dominant axis only; a8s[j] is the
+            // part of the daily value that axis j carries (0 when present but
+            // never dominant), so sum_j a8s[j]^2 = A(8)^2 and sum_j vdvs[j]^4 = VDV^4
+            let mut a8sq = [None::<f64>; 3];
+            let mut vdv4 = [None::<f64>; 3];
             for p in &partials {
-                let (a, ai) = max_axis(&p.map(|x| x.map(|x| x.a8)));
-                let (v, vi) = max_axis(&p.map(|x| x.map(|x| x.vdv)));
-                sa += a * a;
-                sv += v.powi(4);
-                for (j, name) in AXES.iter().enumerate() {
-                    if *name == ai {
-                        a8s[j] = Some(a8s[j].unwrap_or(0.0f64).hypot(a));
-                    }
-                    if *name == vi {
-                        vdvs[j] = Some((vdvs[j].unwrap_or(0.0f64).powi(4) + v.powi(4)).powf(0.25));
+                for j in 0..3 {
+                    if p[j].is_some() {
+                        a8sq[j].get_or_insert(0.0);
+                        vdv4[j].get_or_insert(0.0);
                     }
                 }
+                let (a, ai) = max_axis(&p.map(|x| x.map(|x| x.a8)));
+                let (v, vi) = max_axis(&p.map(|x| x.map(|x| x.vdv)));
+                if let Some(ai) = ai {
+                    *a8sq[ai.index()].get_or_insert(0.0) += a * a;
+                }
+                if let Some(vi) = vi {
+                    *vdv4[vi.index()].get_or_insert(0.0) += v.powi(4);
+                }
             }
-            let (_, aa) = max_axis(&a8s);
-            let (_, va) = max_axis(&vdvs);
-            (a8s, vdvs, sa.sqrt(), aa, sv.powf(0.25), va)
+            let a8s = a8sq.map(|x| x.map(f64::sqrt));
+            let vdvs = vdv4.map(|x| x.map(|v| v.powf(0.25)));
+            let sa: f64 = a8sq.iter().flatten().sum();
+            let sv: f64 = vdv4.iter().flatten().sum();
+            (a8s, vdvs, sa.sqrt(), None, sv.powf(0.25), None)
         }
     };
     // Finite inputs can still overflow (a VDV measured over 1e-320 s).
@@ -373,13 +467,33 @@ pub fn assess(ops: &[Operation], rule: CombinationRule, limits: Limits) -> crate
     let a8_status = Status::classify(a8v, limits.eav_a8, limits.elv_a8);
     let vdv_status = Status::classify(vdvv, limits.eav_vdv, limits.elv_vdv);
     let status = worse(a8_status, vdv_status);
+    // the axes that set the daily values: the highest axis (per-axis), or
+    // every axis that dominates some operation (dominant-per-operation)
+    let contributing =
+        |per: &[Option<f64>; 3], single: Option<Axis>| -> (Option<Axis>, Vec<Axis>) {
+            match rule {
+                CombinationRule::PerAxis => (single, single.into_iter().collect()),
+                CombinationRule::DominantPerOperation => {
+                    let v: Vec<Axis> = Axis::ALL
+                        .into_iter()
+                        .filter(|a| per[a.index()].is_some_and(|x| x > 0.0))
+                        .collect();
+                    let one = (v.len() == 1).then(|| v[0]);
+                    (one, v)
+                }
+            }
+        };
+    let (a8_axis, a8_axes) = contributing(&a8_per_axis, a8_axis);
+    let (vdv_axis, vdv_axes) = contributing(&vdv_per_axis, vdv_axis);
     Ok(Exposure {
         exposure_time_h: total_h,
         a8: a8v,
         a8_axis,
+        a8_axes,
         a8_per_axis,
         vdv: vdvv,
         vdv_axis,
+        vdv_axes,
         vdv_per_axis,
         time_to_eav_h: TimeTo {
             a8: t_a8(limits.eav_a8),
@@ -409,9 +523,11 @@ pub struct OperationShare {
     pub partial_a8: [Option<f64>; 3],
     /// Partial VDV per axis, m/s^1.75.
     pub partial_vdv: [Option<f64>; 3],
-    /// Share of the daily A(8)^2 on the daily A(8) axis (0-1).
+    /// Share of the daily A(8)^2 (0-1): on the daily A(8) axis (per-axis
+    /// rule) or of the operation's dominant axis (dominant-per-operation).
+    /// The shares of a day add up to 1.
     pub share_a8: f64,
-    /// Share of the daily VDV^4 on the daily VDV axis (0-1).
+    /// Share of the daily VDV^4 (0-1), as `share_a8`.
     pub share_vdv: f64,
 }
 
@@ -428,24 +544,34 @@ pub struct Daily {
 /// As [`assess`].
 pub fn daily(ops: &[Operation], rule: CombinationRule, limits: Limits) -> crate::Result<Daily> {
     let exposure = assess(ops, rule, limits)?;
-    let ja = AXES.iter().position(|a| *a == exposure.a8_axis);
-    let jv = AXES.iter().position(|a| *a == exposure.vdv_axis);
+    let (a8_2, vdv_4) = (exposure.a8 * exposure.a8, exposure.vdv.powi(4));
+    let frac = |part: f64, total: f64| if total > 0.0 { part / total } else { 0.0 };
     let operations = ops
         .iter()
         .map(|op| {
             let p = op.partials();
-            let share = |j: Option<usize>, f: &dyn Fn(&AxisPartial) -> f64, total: f64| {
-                j.and_then(|j| p[j].as_ref())
-                    .map(|x| if total > 0.0 { f(x) / total } else { 0.0 })
-                    .unwrap_or(0.0)
+            let a8s = p.map(|x| x.map(|x| x.a8));
+            let vdvs = p.map(|x| x.map(|x| x.vdv));
+            // the part of the daily value this operation carries: on the
+            // daily axis (per-axis), or its own dominant axis (dominant-per-operation);
+            // either way the shares of all operations add up to 1
+            let (a8_part, vdv_part) = match rule {
+                CombinationRule::PerAxis => (
+                    exposure.a8_axis.and_then(|a| a8s[a.index()]).unwrap_or(0.0),
+                    exposure
+                        .vdv_axis
+                        .and_then(|a| vdvs[a.index()])
+                        .unwrap_or(0.0),
+                ),
+                CombinationRule::DominantPerOperation => (max_axis(&a8s).0, max_axis(&vdvs).0),
             };
             OperationShare {
                 name: op.name.clone(),
                 duration_h: op.duration_s / 3600.0,
-                partial_a8: p.map(|x| x.map(|x| x.a8)),
-                partial_vdv: p.map(|x| x.map(|x| x.vdv)),
-                share_a8: share(ja, &|x| x.a8 * x.a8, exposure.a8 * exposure.a8),
-                share_vdv: share(jv, &|x| x.vdv.powi(4), exposure.vdv.powi(4)),
+                partial_a8: a8s,
+                partial_vdv: vdvs,
+                share_a8: frac(a8_part * a8_part, a8_2),
+                share_vdv: frac(vdv_part.powi(4), vdv_4),
             }
         })
         .collect();
@@ -457,16 +583,7 @@ pub fn daily(ops: &[Operation], rule: CombinationRule, limits: Limits) -> crate:
 
 /// The worse of two statuses.
 pub fn worse(a: Status, b: Status) -> Status {
-    let rank = |s: Status| match s {
-        Status::BelowEav => 0,
-        Status::EavToElv => 1,
-        Status::AboveElv => 2,
-    };
-    if rank(a) >= rank(b) {
-        a
-    } else {
-        b
-    }
+    a.max(b)
 }
 
 /// Parse a duration: `8h`, `2.5h`, `150min`, `90s`, `1h30min`, or plain seconds.
@@ -543,7 +660,7 @@ mod tests {
         )
         .unwrap();
         assert!((e.a8 - 0.565685).abs() < 1e-6);
-        assert_eq!(e.a8_axis, "z");
+        assert_eq!(e.a8_axis, Some(Axis::Z));
         assert_eq!(e.a8_status, Status::EavToElv);
         // points: 100 (0.5657/0.5)^2 = 128
         assert!((e.points - 128.0).abs() < 1e-6);
@@ -574,7 +691,7 @@ mod tests {
             Limits::default(),
         )
         .unwrap();
-        assert_eq!(e.a8_axis, "x");
+        assert_eq!(e.a8_axis, Some(Axis::X));
         assert!((e.a8 - 0.56).abs() < 1e-12);
     }
 
@@ -639,6 +756,61 @@ mod tests {
         assert_eq!(Status::classify(0.49, 0.5, 1.15), Status::BelowEav);
         assert_eq!(Status::classify(0.5, 0.5, 1.15), Status::EavToElv);
         assert_eq!(Status::classify(1.15, 0.5, 1.15), Status::AboveElv);
+    }
+
+    #[test]
+    fn dominant_per_operation_shares_and_axes() {
+        // op a dominated by z, op b by x (1.4 * 0.5 = 0.7 > 0.3)
+        let ops = [
+            op("a", 3.0, [0.2, 0.2, 0.6], [3.0, 3.0, 9.0], 600.0),
+            op("b", 5.0, [0.5, 0.1, 0.3], [8.0, 1.0, 4.0], 600.0),
+        ];
+        let d = daily(
+            &ops,
+            CombinationRule::DominantPerOperation,
+            Limits::default(),
+        )
+        .unwrap();
+        let e = &d.exposure;
+        let za = a8(1.0, 0.6, 3.0 * 3600.0);
+        let xb = a8(1.4, 0.5, 5.0 * 3600.0);
+        assert!((e.a8 - za.hypot(xb)).abs() < 1e-12);
+        // VDV combines fourth powers, not squares
+        let zv = vdv_exposure(1.0, 9.0, 600.0, 3.0 * 3600.0);
+        let xv = vdv_exposure(1.4, 8.0, 600.0, 5.0 * 3600.0);
+        assert!((e.vdv - (zv.powi(4) + xv.powi(4)).powf(0.25)).abs() < 1e-12);
+        // mixed axes: no single axis, both listed, no null for present axes
+        assert_eq!(e.a8_axis, None);
+        assert_eq!(e.a8_axes, vec![Axis::X, Axis::Z]);
+        assert_eq!(e.a8_axis_label(), "mixed (x, z)");
+        assert_eq!(e.a8_per_axis, [Some(xb), Some(0.0), Some(za)]);
+        assert!(e.vdv_per_axis.iter().all(Option::is_some));
+        let sa: f64 = d.operations.iter().map(|o| o.share_a8).sum();
+        let sv: f64 = d.operations.iter().map(|o| o.share_vdv).sum();
+        assert!(
+            (sa - 1.0).abs() < 1e-12 && (sv - 1.0).abs() < 1e-12,
+            "{sa} {sv}"
+        );
+        assert!((d.operations[0].share_a8 - za * za / (e.a8 * e.a8)).abs() < 1e-12);
+        // per-axis rule: shares on the daily axis also add up to 1
+        let p = daily(&ops, CombinationRule::PerAxis, Limits::default()).unwrap();
+        let sa: f64 = p.operations.iter().map(|o| o.share_a8).sum();
+        assert!((sa - 1.0).abs() < 1e-12);
+        assert_eq!(p.exposure.a8_axes.len(), 1);
+    }
+
+    #[test]
+    fn status_orders_by_severity() {
+        assert!(Status::BelowEav < Status::EavToElv && Status::EavToElv < Status::AboveElv);
+        assert_eq!(worse(Status::AboveElv, Status::BelowEav), Status::AboveElv);
+        assert_eq!(worse(Status::BelowEav, Status::EavToElv), Status::EavToElv);
+        assert!(Status::AboveElv.at_or_above_eav() && !Status::BelowEav.at_or_above_eav());
+        for s in [Status::BelowEav, Status::EavToElv, Status::AboveElv] {
+            assert_eq!(
+                serde_json::to_string(&s).unwrap(),
+                format!("\"{}\"", s.key())
+            );
+        }
     }
 
     #[test]

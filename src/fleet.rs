@@ -9,7 +9,7 @@
 //! missing logs, unknown seats, presets or machines, non-positive hours, a
 //! day of more than 24 h.
 
-use crate::analysis::AnalysisOptions;
+use crate::analysis::{AnalysisOptions, Axis};
 use crate::compare::{compare_source, validate_masses, CompareOptions, Comparison, STOCK_SEAT};
 use crate::error::{Error, Result};
 use crate::exposure::{self, CombinationRule, Daily, Limits, Status};
@@ -409,9 +409,9 @@ pub struct MachineResult {
 pub struct OptionDay {
     pub seat: String,
     pub a8: f64,
-    pub a8_axis: String,
+    pub a8_axis: Option<Axis>,
     pub vdv: f64,
-    pub vdv_axis: String,
+    pub vdv_axis: Option<Axis>,
     pub status: Status,
     /// Change of A(8) against the stock seat, % (null for the stock seat or when absent).
     pub a8_change_pct: Option<f64>,
@@ -565,9 +565,9 @@ pub fn run_fleet(
             options.push(OptionDay {
                 seat: seat.clone(),
                 a8: e.a8,
-                a8_axis: e.a8_axis.clone(),
+                a8_axis: e.a8_axis,
                 vdv: e.vdv,
-                vdv_axis: e.vdv_axis.clone(),
+                vdv_axis: e.vdv_axis,
                 status: e.status,
                 a8_change_pct: None,
                 endstop_impacts: impacts,

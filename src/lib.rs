@@ -22,7 +22,7 @@
 //! // 60 s of a 1 m/s^2, 4 Hz vertical sine at 500 Hz
 //! let z: Vec<f64> = (0..30_000).map(|i| (2.0 * std::f64::consts::PI * 4.0 * i as f64 / 500.0).sin()).collect();
 //! let a = analyze_source(&mut Record::z_only(500.0, z), &AnalysisOptions::default(), None).unwrap();
-//! let aw = a.axes["z"].metrics.aw; // |Wk(4 Hz)| / sqrt(2)
+//! let aw = a.axes[&wbv::signal::Axis::Z].metrics.aw; // |Wk(4 Hz)| / sqrt(2)
 //! assert!((aw - wbv::weighting::Weighting::Wk.factor(4.0) / 2f64.sqrt()).abs() < 0.01);
 //! ```
 //!

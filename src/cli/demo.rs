@@ -88,7 +88,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for m in &result.machines {
         for t in &m.tasks {
             for n in &t.comparison.notes {
-                if n.contains("cannot") {
+                if matches!(n, wbv::compare::Note::FloorHorizontalDominates { .. }) {
                     println!("note ({}): {n}", t.name);
                 }
             }

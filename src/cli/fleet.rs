@@ -81,9 +81,9 @@ pub fn fleet_table(f: &FleetResult) -> String {
                 o.machine,
                 d.seat,
                 d.a8,
-                d.a8_axis,
+                wbv::report::axis_or_dash(d.a8_axis),
                 d.vdv,
-                d.vdv_axis,
+                wbv::report::axis_or_dash(d.vdv_axis),
                 d.status.label(),
                 d.a8_change_pct
                     .map(|v| format!("{v:+.0}%"))
@@ -96,7 +96,7 @@ pub fn fleet_table(f: &FleetResult) -> String {
         .operators
         .iter()
         .flat_map(|o| o.options.iter())
-        .filter(|d| d.a8_axis != "z")
+        .filter(|d| matches!(d.a8_axis, Some(wbv::signal::Axis::X | wbv::signal::Axis::Y)))
         .count();
     if horiz > 0 {
         let _ = writeln!(

@@ -288,32 +288,6 @@ impl AxisAccumulator {
     }
 }
 
-impl AxisMetrics {
-    /// ISO 2631-1 6.2.1 / 6.3.3 advisories for this axis (empty when none).
-    pub fn advisories(&self) -> Vec<String> {
-        let mut v = Vec::new();
-        if self.crest_factor > CREST_FACTOR_LIMIT {
-            v.push(format!(
-                "crest factor {:.1} > 9: the basic r.m.s. method may underestimate (ISO 2631-1 6.2.1); use VDV/MTVV",
-                self.crest_factor
-            ));
-        }
-        if self.mtvv_ratio > MTVV_RATIO_LIMIT {
-            v.push(format!(
-                "MTVV/a_w = {:.2} > 1.5 (ISO 2631-1 6.3.3, eq. (6)): report MTVV as well as a_w",
-                self.mtvv_ratio
-            ));
-        }
-        if self.vdv_ratio > VDV_RATIO_LIMIT {
-            v.push(format!(
-                "VDV/(a_w T^1/4) = {:.2} > 1.75 (ISO 2631-1 6.3.3, eq. (7)): report VDV as well as a_w",
-                self.vdv_ratio
-            ));
-        }
-        v
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

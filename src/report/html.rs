@@ -375,7 +375,7 @@ pub fn summary_lines(c: &Comparison) -> Vec<String> {
         "Without any seat (floor), the daily A(8) over {:.1} h is {:.2} m/s² ({} axis) and the daily VDV {:.1} m/s^1.75: {}.",
         f.exposure_time_h,
         f.a8,
-        f.a8_axis,
+        super::axis_or_dash(f.a8_axis),
         f.vdv,
         f.status.label()
     ));
@@ -601,7 +601,7 @@ pub fn comparison_section(c: &Comparison, curves: &[Curve], prefix: &str) -> Res
         let _ = writeln!(h, "<li>{}</li>", esc(&l));
     }
     for n in &c.notes {
-        let _ = writeln!(h, "<li class=\"note\">{}</li>", esc(n));
+        let _ = writeln!(h, "<li class=\"note\">{}</li>", esc(&n.to_string()));
     }
     h.push_str("</ul>\n<table><tr><th>seat</th><th>mass kg</th><th>SEAT</th><th>a<sub>wz</sub></th><th>VDV<sub>z</sub></th><th>MTVV<sub>z</sub></th><th>CF</th><th>A(8)</th><th>axis</th><th>VDV</th><th>status</th><th>to EAV</th><th>impacts</th><th>ΔA(8) vs stock</th></tr>\n");
     for r in &c.results {
@@ -618,7 +618,7 @@ pub fn comparison_section(c: &Comparison, curves: &[Curve], prefix: &str) -> Res
             z.mtvv,
             z.crest_factor,
             r.a8,
-            r.a8_axis,
+            super::axis_or_dash(r.a8_axis),
             r.vdv,
             r.status.label(),
             fmt_hours(r.time_to_eav_h.a8),
@@ -728,9 +728,9 @@ pub fn render_fleet_html(
                 esc(&o.machine),
                 esc(&d.seat),
                 d.a8,
-                d.a8_axis,
+                super::axis_or_dash(d.a8_axis),
                 d.vdv,
-                d.vdv_axis,
+                super::axis_or_dash(d.vdv_axis),
                 d.status.label(),
                 d.a8_change_pct.map(|v| format!("{v:+.0} %")).unwrap_or_else(|| "-".into()),
                 d.endstop_impacts

@@ -15,6 +15,11 @@ pub fn fmt_hours(h: Option<f64>) -> String {
     }
 }
 
+/// An axis name, or `-` for none.
+pub fn axis_or_dash(a: Option<crate::signal::Axis>) -> String {
+    a.map(|a| a.to_string()).unwrap_or_else(|| "-".into())
+}
+
 /// JSON text of any serializable result (pretty, trailing newline).
 pub fn to_json<T: serde::Serialize>(v: &T) -> crate::Result<String> {
     let mut s = serde_json::to_string_pretty(v)
@@ -40,7 +45,7 @@ pub fn exposure_table(e: &Exposure, out: &mut String) {
         out,
         "  A(8)  {:>8.3} m/s^2     axis {}  [{}; EAV {} / ELV {}]  HSE points {:.0}",
         e.a8,
-        e.a8_axis,
+        e.a8_axis_label(),
         e.a8_status.label(),
         l.eav_a8,
         l.elv_a8,
@@ -50,7 +55,7 @@ pub fn exposure_table(e: &Exposure, out: &mut String) {
         out,
         "  VDV   {:>8.3} m/s^1.75  axis {}  [{}; EAV {} / ELV {}]",
         e.vdv,
-        e.vdv_axis,
+        e.vdv_axis_label(),
         e.vdv_status.label(),
         l.eav_vdv,
         l.elv_vdv
@@ -65,7 +70,7 @@ pub fn exposure_table(e: &Exposure, out: &mut String) {
     );
     let _ = writeln!(
         out,
-        "  ISO 2631-1 Annex B caution zone: eq. (B.1) {:?}, eq. (B.2) {:?}",
+        "  ISO 2631-1 Annex B caution zone: eq. (B.1) {}, eq. (B.2) {}",
         e.hgcz_b1, e.hgcz_b2
     );
     let _ = writeln!(out, "  combination: {}", e.combination_rule);
@@ -114,11 +119,13 @@ pub fn analysis_table(a: &Analysis) -> String {
     let _ = writeln!(
         s,
         "vector sum a_v: health (k 1.4,1.4,1) {:.4} m/s^2, comfort (k 1,1,1) {:.4} m/s^2; dominant axis {}\n",
-        a.vector_sum.health, a.vector_sum.comfort, a.dominant_axis
+        a.vector_sum.health,
+        a.vector_sum.comfort,
+        axis_or_dash(a.dominant_axis)
     );
     exposure_table(&a.exposure, &mut s);
-    for adv in a.advisories() {
-        let _ = writeln!(s, "  advisory: {adv}");
+    for (axis, adv) in a.advisories() {
+        let _ = writeln!(s, "  advisory: {axis}: {adv}");
     }
     for (axis, r) in &a.axes {
         if r.weighting_max_deviation_db > 0.5 {
@@ -155,7 +162,7 @@ pub fn analysis_csv(a: &Analysis) -> String {
     let path = csv_field(&a.input.path);
     for (axis, r) in &a.axes {
         let m = &r.metrics;
-        let idx = ["x", "y", "z"].iter().position(|x| x == axis).unwrap_or(2);
+        let idx = axis.index();
         let _ = writeln!(
             s,
             "{path},{axis},{},{},{},{},{},{},{},{},{},{},{},{},{},",
@@ -177,8 +184,12 @@ pub fn analysis_csv(a: &Analysis) -> String {
     let e = &a.exposure;
     let _ = writeln!(
         s,
-        "{path},daily:{}/{},,,,,,,,,,,,{},{},{:?}",
-        e.a8_axis, e.vdv_axis, e.a8, e.vdv, e.status
+        "{path},daily:{}/{},,,,,,,,,,,,{},{},{}",
+        axis_or_dash(e.a8_axis),
+        axis_or_dash(e.vdv_axis),
+        e.a8,
+        e.vdv,
+        e.status.key()
     );
     s
 }
@@ -214,9 +225,9 @@ pub fn compare_table(c: &Comparison) -> String {
             .unwrap_or("-".into()),
         fz,
         f.exposure.a8,
-        f.exposure.a8_axis,
+        axis_or_dash(f.exposure.a8_axis),
         f.exposure.vdv,
-        f.exposure.vdv_axis,
+        axis_or_dash(f.exposure.vdv_axis),
         f.exposure.status.label()
     );
     let _ = writeln!(
@@ -250,9 +261,9 @@ pub fn compare_table(c: &Comparison) -> String {
             z.mtvv,
             z.crest_factor,
             r.a8,
-            r.a8_axis,
+            axis_or_dash(r.a8_axis),
             r.vdv,
-            r.vdv_axis,
+            axis_or_dash(r.vdv_axis),
             r.status.label(),
             fmt_hours(r.time_to_eav_h.a8),
             r.endstop_impacts,
@@ -288,10 +299,10 @@ pub fn compare_csv(c: &Comparison) -> String {
         let z = &r.axes["z"].metrics;
         let _ = writeln!(
             s,
-            "{},{},{:?},{},{},{},{},{},{},{},{},{},{},{:?},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             csv_field(&r.seat),
             r.mass_kg,
-            r.preload,
+            r.preload.key(),
             r.seat_factor,
             r.vdv_ratio,
             z.aw,
@@ -299,10 +310,10 @@ pub fn compare_csv(c: &Comparison) -> String {
             z.mtvv,
             z.crest_factor,
             r.a8,
-            r.a8_axis,
+            axis_or_dash(r.a8_axis),
             r.vdv,
-            r.vdv_axis,
-            r.status,
+            axis_or_dash(r.vdv_axis),
+            r.status.key(),
             o(r.time_to_eav_h.a8),
             o(r.time_to_elv_h.a8),
             o(r.time_to_eav_h.vdv),
@@ -322,16 +333,16 @@ pub fn fleet_operators_csv(f: &crate::fleet::FleetResult) -> String {
         for d in &o.options {
             let _ = writeln!(
                 s,
-                "{},{},{},{},{},{},{},{},{:?},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{}",
                 csv_field(&o.operator),
                 o.mass_kg,
                 csv_field(&o.machine),
                 csv_field(&d.seat),
                 d.a8,
-                d.a8_axis,
+                axis_or_dash(d.a8_axis),
                 d.vdv,
-                d.vdv_axis,
-                d.status,
+                axis_or_dash(d.vdv_axis),
+                d.status.key(),
                 d.a8_change_pct.map(|v| v.to_string()).unwrap_or_default(),
                 d.endstop_impacts
             );

@@ -48,6 +48,32 @@ pub enum Preload {
     Fixed,
 }
 
+impl Preload {
+    /// The serde (JSON, CSV) spelling: `tuned`, `fixed`.
+    pub fn key(self) -> &'static str {
+        match self {
+            Preload::Tuned => "tuned",
+            Preload::Fixed => "fixed",
+        }
+    }
+
+    /// What the preload setting means, for reports.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Preload::Tuned => {
+                "each operator mass sits at the point of lowest stiffness (paper Fig. 17)"
+            }
+            Preload::Fixed => "set for 81.9 kg; other masses shift along the nonlinear force curve",
+        }
+    }
+}
+
+impl std::fmt::Display for Preload {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.key())
+    }
+}
+
 /// Which form of the oblique-spring force a QZS stage uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]

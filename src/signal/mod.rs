@@ -18,7 +18,12 @@ pub const DEFAULT_BLOCK_LEN: usize = 8192;
 
 /// Measurement axis (ISO 2631-1 Figure 1, basicentric seated axes: x fore-aft,
 /// y lateral, z vertical).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+///
+/// Serialised lower case (`"x"`) also as a map key, so JSON keyed by axis
+/// reads `{"x": .., "z": ..}`. An axis borrows as its name, so a map keyed by
+/// `Axis` can also be indexed with `"z"` (the order and hash of an axis are
+/// those of its name, as [`std::borrow::Borrow`] requires).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Axis {
     X,
@@ -46,6 +51,18 @@ impl Axis {
             Axis::Y => "y",
             Axis::Z => "z",
         }
+    }
+}
+
+impl std::hash::Hash for Axis {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        self.name().hash(state);
+    }
+}
+
+impl std::borrow::Borrow<str> for Axis {
+    fn borrow(&self) -> &str {
+        self.name()
     }
 }
 
