@@ -11,6 +11,9 @@
 //!    kernel alone (in-memory), each against a baseline measured here: reading
 //!    the file's bytes, and a plain sum-of-squares loop over the same samples.
 
+#[path = "bench_util/mod.rs"]
+mod bench_util;
+use bench_util::vm_hwm_kb;
 use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
@@ -54,16 +57,6 @@ fn write_log(path: &Path, hours: f64, fs: f64) -> std::io::Result<u64> {
     }
     w.flush()?;
     Ok(n)
-}
-
-fn vm_hwm_kb(pid: u32) -> Option<u64> {
-    let s = std::fs::read_to_string(format!("/proc/{pid}/status")).ok()?;
-    s.lines()
-        .find(|l| l.starts_with("VmHWM:"))?
-        .split_whitespace()
-        .nth(1)?
-        .parse()
-        .ok()
 }
 
 fn main() {

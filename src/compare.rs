@@ -333,10 +333,20 @@ pub fn compare_source(
             });
         }
     }
-    let mut block = Block::new(present);
-    while source.next_block(&mut block)? {
-        floor_sink.push(&block);
-        jobs.par_iter_mut().try_for_each(|j| j.push(&block))?;
+    // Pipelined: while the jobs simulate block k on the pool, this thread
+    // analyses the floor of block k and reads or generates block k + 1.
+    let (mut block, mut next) = (Block::new(present), Block::new(present));
+    let mut more = source.next_block(&mut block)?;
+    while more {
+        let mut simulated = Ok(());
+        let read = rayon::in_place_scope(|s| {
+            s.spawn(|_| simulated = jobs.par_iter_mut().try_for_each(|j| j.push(&block)));
+            floor_sink.push(&block);
+            source.next_block(&mut next)
+        });
+        simulated?;
+        more = read?;
+        std::mem::swap(&mut block, &mut next);
         if let Some(p) = progress {
             p(floor_sink.samples());
         }

@@ -177,52 +177,73 @@ impl AxisAccumulator {
         );
         let n_tau = self.ring.len();
         let per_second = self.fs.round().max(1.0) as u64;
-        for (&u, &w) in raw.iter().zip(weighted) {
-            if self.n == 0 {
+        if self.n == 0 {
+            if let Some(&u) = raw.first() {
                 self.shift_u = u;
             }
-            self.n += 1;
-            let d = u - self.shift_u;
-            self.sum_u += d;
-            self.sum_sq_u += d * d;
-            self.max_u = self.max_u.max(u);
-            self.min_u = self.min_u.min(u);
+        }
+        // The state lives in locals for the loop (the ring buffer's writes
+        // would otherwise make the compiler reload and store every field per
+        // sample); the arithmetic and its order are unchanged.
+        let (exp_decay, exp_gain, shift_u) = (self.exp_decay, self.exp_gain, self.shift_u);
+        let (mut n, mut sum_u, mut sum_sq_u) = (self.n, self.sum_u, self.sum_sq_u);
+        let (mut max_u, mut min_u) = (self.max_u, self.min_u);
+        let (mut sum_sq, mut sum_4, mut peak) = (self.sum_sq, self.sum_4, self.peak);
+        let (mut ring_pos, mut ring_sum) = (self.ring_pos, self.ring_sum);
+        let (mut mtvv_lin, mut mtvv_lin_at) = (self.mtvv_lin, self.mtvv_lin_at);
+        let (mut exp_state, mut mtvv_exp, mut mtvv_exp_at) =
+            (self.exp_state, self.mtvv_exp, self.mtvv_exp_at);
+        let ring = &mut self.ring[..];
+        let mut history = self.history.as_mut();
+        for (&u, &w) in raw.iter().zip(weighted) {
+            n += 1;
+            let d = u - shift_u;
+            sum_u += d;
+            sum_sq_u += d * d;
+            max_u = max_u.max(u);
+            min_u = min_u.min(u);
             let w2 = w * w;
-            self.sum_sq += w2;
-            self.sum_4 += w2 * w2;
+            sum_sq += w2;
+            sum_4 += w2 * w2;
             let aw_abs = w.abs();
-            if aw_abs > self.peak {
-                self.peak = aw_abs;
+            if aw_abs > peak {
+                peak = aw_abs;
             }
             // linear running r.m.s. (eq. 2): sum of the last n_tau squares
-            self.ring_sum += w2 - self.ring[self.ring_pos];
-            self.ring[self.ring_pos] = w2;
-            self.ring_pos += 1;
-            if self.ring_pos == n_tau {
-                self.ring_pos = 0;
+            ring_sum += w2 - ring[ring_pos];
+            ring[ring_pos] = w2;
+            ring_pos += 1;
+            if ring_pos == n_tau {
+                ring_pos = 0;
                 // re-sum once per window to stop round-off drift
-                self.ring_sum = self.ring.iter().sum();
+                ring_sum = ring.iter().sum();
             }
-            if self.n >= n_tau as u64 {
-                let ms = self.ring_sum.max(0.0) / n_tau as f64;
-                if ms > self.mtvv_lin {
-                    self.mtvv_lin = ms;
-                    self.mtvv_lin_at = self.n;
+            if n >= n_tau as u64 {
+                let ms = ring_sum.max(0.0) / n_tau as f64;
+                if ms > mtvv_lin {
+                    mtvv_lin = ms;
+                    mtvv_lin_at = n;
                 }
-                if let Some(h) = self.history.as_mut() {
-                    if self.n.is_multiple_of(per_second) {
+                if let Some(h) = history.as_mut() {
+                    if n.is_multiple_of(per_second) {
                         h.push(ms.sqrt() as f32);
                     }
                 }
             }
             // exponential running r.m.s. (eq. 3), discretised exactly for a
             // piecewise-constant input
-            self.exp_state = self.exp_state * self.exp_decay + w2 * self.exp_gain;
-            if self.exp_state > self.mtvv_exp {
-                self.mtvv_exp = self.exp_state;
-                self.mtvv_exp_at = self.n;
+            exp_state = exp_state * exp_decay + w2 * exp_gain;
+            if exp_state > mtvv_exp {
+                mtvv_exp = exp_state;
+                mtvv_exp_at = n;
             }
         }
+        self.n = n;
+        (self.sum_u, self.sum_sq_u, self.max_u, self.min_u) = (sum_u, sum_sq_u, max_u, min_u);
+        (self.sum_sq, self.sum_4, self.peak) = (sum_sq, sum_4, peak);
+        (self.ring_pos, self.ring_sum) = (ring_pos, ring_sum);
+        (self.mtvv_lin, self.mtvv_lin_at) = (mtvv_lin, mtvv_lin_at);
+        (self.exp_state, self.mtvv_exp, self.mtvv_exp_at) = (exp_state, mtvv_exp, mtvv_exp_at);
     }
 }
 
