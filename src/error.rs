@@ -58,6 +58,12 @@ pub enum Error {
         name: String,
         valid: Vec<String>,
     },
+    /// Another error with the changes of input or options that would fix it.
+    /// The library names a fix neutrally ([`Fix::describe`]); front ends
+    /// render it in their own terms (a command-line flag, a TOML key) with
+    /// [`Error::render`].
+    #[error("{error} ({})", fixes.iter().map(Fix::describe).collect::<Vec<_>>().join("; or "))]
+    Fixable { error: Box<Error>, fixes: Vec<Fix> },
     /// Numerical integration failed (non-finite state, runaway growth).
     #[error("simulation of `{model}` failed at t = {t:.6} s: {cause}")]
     Integration {
@@ -67,7 +73,92 @@ pub enum Error {
     },
 }
 
+/// A change of input or options that fixes an error, named without any
+/// front end's vocabulary (see [`Error::Fixable`]).
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Fix {
+    /// Give the sample rate (Hz).
+    GiveRate,
+    /// Ignore the time column and use this sample rate (Hz).
+    IgnoreTime { rate_hz: f64 },
+    /// Read the time column in these units (`"ms"`, `"us"`, `"ns"`, `"s"`).
+    TimeUnits(&'static str),
+    /// Interpolate onto a uniform grid.
+    Resample,
+    /// Read the acceleration in these units (`"g"`, `"m/s2"`, `"mm/s2"`).
+    Units(&'static str),
+    /// Keep these units and skip the gravity plausibility check.
+    KeepUnits(&'static str),
+    /// Name the axis columns.
+    ChooseAxes,
+    /// Name the column delimiter.
+    Delimiter,
+    /// Raise the plausibility bound of the acceleration (m/s^2).
+    MaxAccel,
+    /// Save the file again as UTF-8 text.
+    ResaveUtf8,
+}
+
+impl Fix {
+    /// Front-end-neutral description.
+    pub fn describe(&self) -> String {
+        match self {
+            Fix::GiveRate => "give the sample rate in Hz".into(),
+            Fix::IgnoreTime { rate_hz } => {
+                format!("ignore the time column and give the sample rate {rate_hz} Hz")
+            }
+            Fix::TimeUnits(u) => format!("read the time column in {u}"),
+            Fix::Resample => "interpolate onto a uniform grid (resample)".into(),
+            Fix::Units(u) => format!("read the acceleration in {u}"),
+            Fix::KeepUnits(u) => {
+                format!("keep {u} and switch off the gravity plausibility check")
+            }
+            Fix::ChooseAxes => "name the x, y, z columns".into(),
+            Fix::Delimiter => "name the column delimiter".into(),
+            Fix::MaxAccel => "raise the acceleration plausibility bound".into(),
+            Fix::ResaveUtf8 => "save the file again as UTF-8 text".into(),
+        }
+    }
+}
+
 impl Error {
+    /// Attach fixes to an error.
+    pub fn with_fixes(self, fixes: Vec<Fix>) -> Error {
+        Error::Fixable {
+            error: Box::new(self),
+            fixes,
+        }
+    }
+
+    /// The error without any attached fixes.
+    pub fn root(&self) -> &Error {
+        match self {
+            Error::Fixable { error, .. } => error.root(),
+            e => e,
+        }
+    }
+
+    /// The attached fixes (empty when none).
+    pub fn fixes(&self) -> &[Fix] {
+        match self {
+            Error::Fixable { fixes, .. } => fixes,
+            _ => &[],
+        }
+    }
+
+    /// The message with each fix rendered by `name` (a front end's flags or
+    /// configuration keys).
+    pub fn render(&self, name: &dyn Fn(&Fix) -> String) -> String {
+        match self {
+            Error::Fixable { error, fixes } => {
+                let f: Vec<String> = fixes.iter().map(name).collect();
+                format!("{} ({})", error.render(name), f.join("; or "))
+            }
+            e => e.to_string(),
+        }
+    }
+
     /// Shorthand for [`Error::Input`] without a path.
     pub fn input(message: impl Into<String>) -> Self {
         Error::Input {

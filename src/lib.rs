@@ -49,4 +49,4 @@ pub mod spectral;
 pub mod terrain;
 pub mod weighting;
 
-pub use error::{Error, Result};
+pub use error::{Error, Fix, Result};

@@ -139,7 +139,7 @@ impl Tally {
 }
 
 fn kind(e: &Error) -> &'static str {
-    match e {
+    match e.root() {
         Error::Io { .. } => "Io",
         Error::Parse { .. } => "Parse",
         Error::Input { .. } => "Input",
@@ -169,7 +169,7 @@ fn check_error(e: &Error, path: &Path, lines: u64) -> Result<(), String> {
     if shown.trim().is_empty() {
         return Err(format!("empty error message: {e:?}"));
     }
-    match e {
+    match e.root() {
         Error::Parse {
             path: p,
             line,
@@ -597,6 +597,7 @@ fn csv_options() -> impl Strategy<Value = CsvOptions> {
                 ignore_time,
                 resample,
                 block_len,
+                ..CsvOptions::default()
             },
         )
 }

@@ -206,8 +206,11 @@ fn csv_text(x: &[f64], fs: f64, t0: f64) -> String {
 }
 
 fn analyze_csv(text: &str, block_len: Option<usize>) -> Analysis {
+    // arbitrary synthetic offsets (-3..3) are not gravity in any unit: the
+    // unit plausibility check is tested in signal::plausible
     let opts = CsvOptions {
         block_len,
+        no_unit_check: true,
         ..CsvOptions::default()
     };
     let mut src = CsvSource::from_reader(

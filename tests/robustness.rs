@@ -68,7 +68,7 @@ fn resample_across_a_huge_gap_is_an_error_not_an_allocation() {
         }) => {
             assert_eq!(line, 3, "first interval is between lines 2 and 3");
             assert_eq!(column, Some(1));
-            assert!(message.contains("--resample"), "{message}");
+            assert!(message.contains("resampling"), "{message}");
         }
         other => panic!("expected a Parse error, got {other:?}"),
     }

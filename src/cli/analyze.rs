@@ -1,11 +1,12 @@
 //! `wbv analyze`: ISO 2631-1 evaluation of one acceleration log.
 
+use super::common::cli_error;
 use super::common::{emit, progress_bar, with_progress, Format};
 use anyhow::Context;
 use std::path::PathBuf;
 use wbv::analysis::{analyze_source_threaded, AnalysisOptions, Method};
 use wbv::metrics::RunningMethod;
-use wbv::signal::{ColumnSpec, CsvOptions, CsvSource, Source, Units};
+use wbv::signal::{ColumnSpec, CsvOptions, CsvSource, Delimiter, TimeUnit, Units};
 use wbv::weighting::Weighting;
 
 /// Flags that say how to read a log (shared by `analyze`, `daily`, `compare`).
@@ -32,24 +33,69 @@ pub struct ReadArgs {
     /// Units of the axis columns: m/s2, g (9.80665 m/s^2) or mm/s2 (default: from the header, else m/s2).
     #[arg(long, value_name = "UNITS")]
     pub units: Option<Units>,
-    /// Interpolate irregular time stamps onto a uniform grid (at --rate, or the mean rate).
+    /// Interpolate irregular time stamps onto a uniform grid (at --rate, or the mean rate); every gap filled is listed in the notes.
     #[arg(long)]
     pub resample: bool,
+    /// Column delimiter: comma, semicolon, tab, pipe or whitespace (default: detected).
+    #[arg(long, value_name = "DELIM")]
+    pub delimiter: Option<Delimiter>,
+    /// Units of a numeric time column: s, ms, us, ns (default: from the header, else s).
+    #[arg(long, value_name = "UNITS")]
+    pub time_units: Option<TimeUnit>,
+    /// Skip the check of the units against gravity (mean |a| of about 1 g).
+    #[arg(long)]
+    pub no_unit_check: bool,
+    /// Plausibility bound of |acceleration| with its unit, e.g. 50g or 500m/s2 (default 50g); a sample beyond it is an error.
+    #[arg(long, value_name = "ACCEL")]
+    pub max_accel: Option<String>,
 }
 
 impl ReadArgs {
     /// Library options for the CSV reader.
-    pub fn csv_options(&self) -> CsvOptions {
-        CsvOptions {
+    pub fn csv_options(&self) -> anyhow::Result<CsvOptions> {
+        let max_accel_m_s2 = match &self.max_accel {
+            None => None,
+            Some(s) => Some(parse_accel(s)?),
+        };
+        Ok(CsvOptions {
             rate: self.rate,
             axes: [self.x.clone(), self.y.clone(), self.z.clone()],
             units: self.units,
             time_column: self.time.clone(),
+            time_units: self.time_units,
             ignore_time: self.no_time,
+            delimiter: self.delimiter,
             resample: self.resample,
+            no_unit_check: self.no_unit_check,
+            max_accel_m_s2,
             block_len: None,
-        }
+        })
     }
+}
+
+/// `50g`, `490m/s2`, `490 m/s^2`: an acceleration with its unit, in m/s^2.
+fn parse_accel(s: &str) -> anyhow::Result<f64> {
+    let t = s.trim().replace(',', ".");
+    let split = t
+        .find(|c: char| {
+            !(c.is_ascii_digit() || c == '.' || c == 'e' || c == 'E' || c == '+' || c == '-')
+        })
+        .unwrap_or(t.len());
+    let (num, unit) = t.split_at(split);
+    let v: f64 = num
+        .parse()
+        .ok()
+        .filter(|v: &f64| v.is_finite() && *v > 0.0)
+        .with_context(|| {
+            format!("--max-accel `{s}`: expected a positive number with a unit, e.g. 50g")
+        })?;
+    if unit.trim().is_empty() {
+        anyhow::bail!("--max-accel `{s}`: give the unit, e.g. {v}g or {v}m/s2");
+    }
+    let u: Units = unit
+        .parse()
+        .with_context(|| format!("in --max-accel `{s}`"))?;
+    Ok(v * u.to_m_s2())
 }
 
 /// Flags of the evaluation itself (shared by `analyze`, `daily`, `compare`).
@@ -155,9 +201,19 @@ pub struct Args {
     pub output: Option<PathBuf>,
 }
 
-/// Open a log with the reader flags.
+/// Open a log with the reader flags; `-` reads standard input.
 pub fn open_log(path: &std::path::Path, read: &ReadArgs) -> anyhow::Result<CsvSource> {
-    CsvSource::open(path, &read.csv_options()).map_err(anyhow::Error::from)
+    let opts = read.csv_options()?;
+    let r = if path.as_os_str() == "-" {
+        CsvSource::from_reader(
+            std::path::Path::new("<stdin>"),
+            Box::new(std::io::stdin()),
+            &opts,
+        )
+    } else {
+        CsvSource::open(path, &opts)
+    };
+    r.map_err(cli_error)
 }
 
 /// Analyse one log path with the given flags (shared with `daily`).
@@ -168,35 +224,9 @@ pub fn analyze_path(
 ) -> anyhow::Result<wbv::analysis::Analysis> {
     let mut src = open_log(path, read)?;
     let pb = progress_bar(None, &path.display().to_string());
-    let mut a = with_progress(&pb, |cb| analyze_source_threaded(&mut src, opts, Some(cb)))?;
-    let info = src.info();
-    for (i, c) in info.axes.iter().enumerate() {
-        if let Some(c) = c {
-            a.input.notes.push(format!(
-                "{} from column {} `{}` ({}{})",
-                ["x", "y", "z"][i],
-                c.index + 1,
-                c.header,
-                c.units.name(),
-                if c.scale < 0.0 { ", sign flipped" } else { "" }
-            ));
-        }
-    }
-    if info.assumed_z {
-        a.input
-            .notes
-            .push("single unnamed data column taken as z (vertical)".into());
-    }
-    match &info.time_column {
-        Some((i, h)) => a
-            .input
-            .notes
-            .push(format!("time from column {} `{h}`", i + 1)),
-        None => a
-            .input
-            .notes
-            .push(format!("no time column; --rate {} Hz", src.sample_rate())),
-    }
+    let mut a = with_progress(&pb, |cb| analyze_source_threaded(&mut src, opts, Some(cb)))
+        .map_err(cli_error)?;
+    a.input.notes.extend(src.notes());
     Ok(a)
 }
 

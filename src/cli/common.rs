@@ -33,6 +33,33 @@ pub fn emit(out: Option<&Path>, text: &str) -> anyhow::Result<()> {
     }
 }
 
+/// The command-line form of a library fix (see [`wbv::Fix`]).
+pub fn cli_fix(f: &wbv::Fix) -> String {
+    use wbv::Fix;
+    match f {
+        Fix::GiveRate => "give the sample rate with --rate HZ".into(),
+        Fix::IgnoreTime { rate_hz } => format!("--no-time --rate {rate_hz} to ignore the time column"),
+        Fix::TimeUnits(u) => format!("--time-units {u}"),
+        Fix::Resample => "--resample to interpolate onto a uniform grid".into(),
+        Fix::Units(u) => format!("--units {u}"),
+        Fix::KeepUnits(u) => format!("--units {u} --no-unit-check to keep {u}"),
+        Fix::ChooseAxes => "choose the columns with --x/--y/--z COL (name or 1-based number; -COL flips, none excludes)".into(),
+        Fix::Delimiter => "--delimiter whitespace (or comma, semicolon, tab)".into(),
+        Fix::MaxAccel => "--max-accel 100g to raise the bound if the value is real".into(),
+        Fix::ResaveUtf8 => "save the file again as UTF-8 text".into(),
+        other => other.describe(),
+    }
+}
+
+/// A library error with its fixes rendered as command-line flags.
+pub fn cli_error(e: wbv::Error) -> anyhow::Error {
+    if e.fixes().is_empty() {
+        anyhow::Error::from(e)
+    } else {
+        anyhow::anyhow!(e.render(&cli_fix))
+    }
+}
+
 /// Whether stderr is an interactive terminal (progress bars only then).
 pub fn stderr_is_tty() -> bool {
     use std::io::IsTerminal;

@@ -1,16 +1,26 @@
-//! Streaming CSV reader for accelerometer logs.
+//! Streaming reader for plain-text accelerometer logs.
 //!
-//! Accepted form:
-//! - delimiter `,`, `;` or tab, detected from the header row; in `;` files a
-//!   decimal comma (`0,125`) is accepted;
-//! - lines starting with `#` (metadata, comments) and blank lines are skipped;
-//! - one header row naming the columns; an optional time column (seconds)
-//!   named `time`, `t`, `time_s`, `timestamp` or `time [s]`;
-//! - axis columns chosen by name or 1-based index (`--z 4`, `--z -acc_z` flips
-//!   the sign), or recognised by default (`x`, `ax`, `acc_x`, `accel_x`, `x_acc`,
-//!   ... with a unit suffix such as `z [g]`);
+//! Accepted form (the [`Layout`] is detected once, see [`super::layout`]):
+//! - UTF-8, or UTF-16 with a byte order mark ([`super::encoding`]);
+//! - columns separated by `,`, `;`, tab or runs of blanks (detected from
+//!   the header and the first data row, or given); in `;`, tab and blank
+//!   separated files a decimal comma (`0,125`) is accepted;
+//! - `#` lines: `# key: value` metadata (`units`, `sample_rate_hz`,
+//!   `samples`, as wbv writes them) and comments; blank lines are skipped;
+//! - a header row naming the columns, a `#` comment header (numpy
+//!   `savetxt`), or none (columns chosen by number); an optional units row
+//!   directly under the header (`s,m/s2,m/s2,m/s2`);
+//! - an optional time column in s, ms, us or ns (stated in the header, the
+//!   units row or the name, e.g. `time_ms`, `seconds_elapsed`), or as
+//!   date-times (`2024-05-01 10:00:00.000`, ISO 8601 with `T`) or times of
+//!   day;
+//! - axis columns chosen by name or 1-based index (`-` flips the sign,
+//!   `none` excludes the axis), the axes not chosen recognised by name
+//!   (`x`, `ax`, `acc_x`, `accel_x`, `x_acc`, ... with a unit suffix such
+//!   as `z [g]`);
 //! - units `m/s2`, `g` (9.80665 m/s^2, the standard acceleration of gravity,
-//!   CGPM 1901) or `mm/s2`, from the header or the caller.
+//!   CGPM 1901) or `mm/s2`: option > header or units row > metadata >
+//!   m/s^2, checked against gravity ([`super::plausible`]).
 //!
 //! Memory is bounded: rows are parsed into a reused [`Block`]; only a small
 //! look-ahead (at most [`LOOKAHEAD_ROWS`] rows) is kept to establish the sample
@@ -19,11 +29,16 @@
 //! Time stamps must be strictly increasing and uniform: an interval that
 //! deviates from the nominal step by more than [`JITTER_TOLERANCE`] (1 %) is an
 //! error naming the first bad line, unless resampling is requested, in which
-//! case the record is linearly interpolated onto a uniform grid.
+//! case the record is linearly interpolated onto a uniform grid and every
+//! gap filled is reported ([`GapSummary`]).
 
-use super::lines::{parse_f64, split_fields, LineError, LineReader, MAX_LINE_BYTES};
+use super::encoding::{self, Encoding};
+use super::layout::{line_err, split, Delimiter, HeaderKind, Layout, Origin, TimeColumn};
+use super::lines::{parse_f64, LineReader};
+use super::plausible::{gravity_check, GravityStats};
+use super::time::{parse_datetime, parse_time_of_day, TimeFormat, TimeUnit};
 use super::{Block, Source, DEFAULT_BLOCK_LEN};
-use crate::error::{Error, Result};
+use crate::error::{Error, Fix, Result};
 use std::collections::VecDeque;
 use std::fs::File;
 use std::io::Read;
@@ -116,11 +131,13 @@ pub struct ColumnSpec {
     pub flip: bool,
 }
 
-/// Column by name or 1-based index.
+/// Column by name or 1-based index, or no column at all.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ColumnRef {
     Name(String),
     Index(usize),
+    /// Leave the axis (or the time column) out (`none`).
+    Excluded,
 }
 
 impl std::str::FromStr for ColumnSpec {
@@ -131,6 +148,19 @@ impl std::str::FromStr for ColumnSpec {
             Some(rest) => (true, rest.trim()),
             None => (false, s),
         };
+        if body.eq_ignore_ascii_case("none") {
+            if flip {
+                return Err(Error::Argument {
+                    what: "column".into(),
+                    value: s.into(),
+                    message: "`none` excludes a column and cannot be flipped".into(),
+                });
+            }
+            return Ok(ColumnSpec {
+                column: ColumnRef::Excluded,
+                flip: false,
+            });
+        }
         if body.is_empty() {
             return Err(Error::Argument {
                 what: "column".into(),
@@ -154,24 +184,51 @@ impl std::str::FromStr for ColumnSpec {
 }
 
 /// Options for [`CsvSource::open`].
+/// Options for [`CsvSource::open`].
 #[derive(Debug, Clone, Default)]
 pub struct CsvOptions {
-    /// Sample rate in Hz. Required when the file has no time column; must
-    /// agree with the time stamps (within 1 %) when it has one.
+    /// Sample rate in Hz. Required when the file has no time column and no
+    /// `# sample_rate_hz:` line; must agree with the time stamps (within 1 %)
+    /// when it has one. Takes precedence over the metadata.
     pub rate: Option<f64>,
-    /// Explicit axis columns (x, y, z); `None` = recognise by name.
+    /// Axis columns (x, y, z) chosen by the caller; `None` = recognise by
+    /// name; [`ColumnRef::Excluded`] leaves the axis out. Axes not named keep
+    /// the columns recognised for them.
     pub axes: [Option<ColumnSpec>; 3],
-    /// Units for all axis columns; overrides units in the header.
+    /// Units for all axis columns; overrides units in the header, a units
+    /// row and the metadata.
     pub units: Option<Units>,
-    /// Explicit time column; `None` = recognise by name.
+    /// Explicit time column; `None` = recognise by name,
+    /// [`ColumnRef::Excluded`] = ignore any time column.
     pub time_column: Option<ColumnSpec>,
+    /// Units of a numeric time column (overrides the header).
+    pub time_units: Option<TimeUnit>,
     /// Ignore any time column and use `rate`.
     pub ignore_time: bool,
+    /// Column delimiter (`None` = detect).
+    pub delimiter: Option<Delimiter>,
     /// Linearly interpolate irregular time stamps onto a uniform grid.
     pub resample: bool,
+    /// Skip the gravity plausibility check of the units ([`super::plausible`]).
+    pub no_unit_check: bool,
+    /// Plausibility bound of |acceleration|, m/s^2 (default
+    /// [`DEFAULT_MAX_ACCEL_M_S2`]); a sample beyond it is an error.
+    pub max_accel_m_s2: Option<f64>,
     /// Samples per block (default [`DEFAULT_BLOCK_LEN`]).
     pub block_len: Option<usize>,
 }
+
+/// Default plausibility bound of |acceleration|: 50 g. Whole-body vibration
+/// at a seat or floor stays far below it (end-stop impacts reach a few g;
+/// ISO 2631-5 evaluates shocks of up to about 10 g), so a larger value is a
+/// sensor fault, a spreadsheet artefact or wrong units.
+pub const DEFAULT_MAX_ACCEL_M_S2: f64 = 50.0 * STANDARD_GRAVITY_M_S2;
+
+/// Time columns whose units are not stated are read as seconds only when
+/// their spacing gives at least this rate (Hz); slower stamps are refused,
+/// with the units that would fit named (a millisecond column read as seconds
+/// gives 0.5 Hz for a 500 Hz log).
+pub const MIN_ASSUMED_SECONDS_RATE_HZ: f64 = 20.0;
 
 /// How one axis column was chosen, for reports.
 #[derive(Debug, Clone, PartialEq)]
@@ -184,35 +241,61 @@ pub struct AxisColumn {
     pub scale: f64,
     /// Units applied.
     pub units: Units,
+    /// Where the units came from.
+    pub units_origin: Origin,
+    /// True when the caller named the column (false: recognised by name).
+    pub explicit: bool,
 }
 
-/// What the reader found in the file header.
-#[derive(Debug, Clone)]
-pub struct CsvInfo {
-    pub delimiter: u8,
-    pub decimal_comma: bool,
-    pub time_column: Option<(usize, String)>,
-    pub axes: [Option<AxisColumn>; 3],
-    /// `# key: value` metadata lines seen before the header.
-    pub metadata: Vec<(String, String)>,
-    /// True when a single unnamed data column was taken as z.
-    pub assumed_z: bool,
+impl AxisColumn {
+    /// +1, or -1 for a flipped column.
+    pub fn sign(&self) -> i8 {
+        if self.scale < 0.0 {
+            -1
+        } else {
+            1
+        }
+    }
 }
 
-/// A streaming [`Source`] over a CSV log file.
+/// What the reader found in the file header (the [`Layout`]).
+pub type CsvInfo = Layout;
+
+/// Gaps (intervals longer than 1.5 nominal steps) that resampling filled.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct GapSummary {
+    pub count: u64,
+    /// Total length of the gaps, s.
+    pub total_s: f64,
+    /// Longest gap: (length s, line after it, time s at its end).
+    pub longest: Option<(f64, u64, f64)>,
+    /// The first gaps: (line after the gap, time s at its end, length s).
+    pub first: Vec<(u64, f64, f64)>,
+}
+
+/// Gaps listed individually in [`GapSummary::first`].
+pub const GAPS_LISTED: usize = 20;
+
+/// A parsed data row: line, time (s; NaN without a time column), values (m/s^2).
+type Row = (u64, f64, [f64; 3]);
+
+/// A streaming [`Source`] over a text log.
 pub struct CsvSource {
     path: PathBuf,
     lines: LineReader,
     fields: Vec<(usize, usize)>,
-    info: CsvInfo,
+    layout: Layout,
+    /// Rows read by the layout detection, parsed first.
+    pending: VecDeque<(u64, Vec<u8>)>,
     fs: f64,
+    rate_origin: Origin,
     /// Nominal step (s) and time of the first sample.
     step: f64,
     t0: f64,
-    /// Parsed rows not yet emitted: (line, time, [x, y, z]).
-    lookahead: VecDeque<(u64, f64, [f64; 3])>,
+    /// Parsed rows not yet emitted.
+    lookahead: VecDeque<Row>,
     /// Previous raw row (for monotonicity, jitter and interpolation).
-    prev: Option<(u64, f64, [f64; 3])>,
+    prev: Option<Row>,
     /// Next uniform-grid index to emit in resample mode.
     grid_index: u64,
     emitted: u64,
@@ -220,8 +303,9 @@ pub struct CsvSource {
     block_len: usize,
     done: bool,
     resample: bool,
-    /// Fields a data row must have (highest used column + 1).
-    needed_fields: usize,
+    max_accel: f64,
+    gaps: GapSummary,
+    rate_note: Option<String>,
 }
 
 impl std::fmt::Debug for CsvSource {
@@ -229,307 +313,53 @@ impl std::fmt::Debug for CsvSource {
         f.debug_struct("CsvSource")
             .field("path", &self.path)
             .field("fs", &self.fs)
-            .field("info", &self.info)
+            .field("layout", &self.layout)
             .finish()
     }
 }
 
-fn normalise(name: &str) -> (String, Option<String>) {
-    // split off a unit in [..] or (..)
-    let mut base = name.trim().to_string();
-    let mut unit = None;
-    for (open, close) in [('[', ']'), ('(', ')')] {
-        if let (Some(a), Some(b)) = (base.find(open), base.rfind(close)) {
-            if b > a {
-                unit = Some(base[a + 1..b].trim().to_string());
-                base = format!("{}{}", &base[..a], &base[b + 1..]);
-            }
-        }
-    }
-    let key: String = base
-        .to_ascii_lowercase()
-        .chars()
-        .filter(|c| c.is_ascii_alphanumeric())
-        .collect();
-    (key, unit)
-}
-
-fn is_time_name(key: &str) -> bool {
-    matches!(
-        key,
-        "t" | "time" | "times" | "timesec" | "timestamp" | "ts" | "tsec" | "seconds" | "sec"
-    )
-}
-
-fn axis_of_name(key: &str) -> Option<usize> {
-    for (i, a) in ["x", "y", "z"].iter().enumerate() {
-        let candidates = [
-            a.to_string(),
-            format!("a{a}"),
-            format!("acc{a}"),
-            format!("accel{a}"),
-            format!("acceleration{a}"),
-            format!("{a}acc"),
-            format!("{a}accel"),
-            format!("{a}acceleration"),
-            format!("a{a}ms2"),
-        ];
-        if candidates.iter().any(|c| c == key) {
-            return Some(i);
-        }
-    }
-    None
-}
-
-fn detect_delimiter(header: &str) -> u8 {
-    let counts = [b'\t', b';', b','].map(|d| header.bytes().filter(|&b| b == d).count());
-    // prefer tab, then semicolon (a ; file may use decimal commas), then comma
-    if counts[0] > 0 {
-        b'\t'
-    } else if counts[1] > 0 {
-        b';'
-    } else {
-        b','
-    }
-}
-
-fn line_err(path: &Path, e: LineError) -> Error {
-    match e {
-        LineError::Io(io) => Error::io(path, io),
-        LineError::TooLong(line) => Error::Parse {
-            path: path.to_path_buf(),
-            line,
-            column: None,
-            message: format!("line longer than {MAX_LINE_BYTES} bytes (not a text log?)"),
-        },
-    }
-}
-
 impl CsvSource {
-    /// Open a log and read its header and the first rows (to fix the rate).
+    /// Open a log and read its layout and the first rows (to fix the rate).
     ///
     /// # Errors
     /// [`Error::Io`] if the file cannot be read; [`Error::Input`] for an empty
     /// file or a header without data; [`Error::Unknown`] for an unknown
     /// column; [`Error::Parse`] (with line and column) for a bad cell, a
-    /// non-finite value or bad time stamps; [`Error::Argument`] for options
-    /// that contradict the file.
+    /// non-finite or implausible value or bad time stamps;
+    /// [`Error::Argument`] for options that contradict the file. Errors
+    /// with an obvious remedy come wrapped in [`Error::Fixable`].
     pub fn open(path: &Path, opts: &CsvOptions) -> Result<CsvSource> {
         let file = File::open(path).map_err(|e| Error::io(path, e))?;
         Self::from_reader(path, Box::new(file), opts)
     }
 
-    /// Like [`CsvSource::open`] but over any reader; `path` is used in messages.
+    /// Like [`CsvSource::open`] but over any reader (stdin, a socket, a
+    /// buffer); `path` is used in messages.
     pub fn from_reader(
         path: &Path,
         inner: Box<dyn Read + Send>,
         opts: &CsvOptions,
     ) -> Result<CsvSource> {
-        let path = path.to_path_buf();
-        let mut lines = LineReader::new(inner);
-        let mut metadata = Vec::new();
-        let header_line = loop {
-            let line = match lines.next_line() {
-                Ok(Some((_, l))) => l,
-                Ok(None) => {
-                    return Err(Error::Input {
-                        path: Some(path),
-                        message: if lines.line_no() == 0 {
-                            "file is empty".into()
-                        } else {
-                            "no header row (only comments or blank lines)".into()
-                        },
-                    })
-                }
-                Err(e) => return Err(line_err(&path, e)),
-            };
-            let text = String::from_utf8_lossy(line);
-            let text = text.trim_start_matches('\u{feff}');
-            let t = text.trim();
-            if t.is_empty() {
-                continue;
-            }
-            if let Some(c) = t.strip_prefix('#') {
-                if let Some((k, v)) = c.split_once(':') {
-                    metadata.push((k.trim().to_string(), v.trim().to_string()));
-                }
-                continue;
-            }
-            break t.to_string();
-        };
-        let line_no = lines.line_no();
-        let header_line_no = line_no;
-        let delimiter = detect_delimiter(&header_line);
-        let decimal_comma = delimiter == b';';
-        let headers: Vec<String> = header_line
-            .split(delimiter as char)
-            .map(|h| h.trim().trim_matches('"').to_string())
-            .collect();
-        if headers
-            .iter()
-            .all(|h| parse_f64(h.as_bytes(), decimal_comma).is_some())
-        {
-            return Err(Error::Parse {
-                path,
-                line: header_line_no,
-                column: None,
-                message: "expected a header row naming the columns, found numbers".into(),
-            });
-        }
-        let keys: Vec<(String, Option<String>)> = headers.iter().map(|h| normalise(h)).collect();
-
-        let resolve = |spec: &ColumnSpec, what: &str| -> Result<usize> {
-            match &spec.column {
-                ColumnRef::Index(i) => {
-                    if *i <= headers.len() {
-                        Ok(i - 1)
-                    } else {
-                        Err(Error::Argument {
-                            what: format!("{what} column"),
-                            value: i.to_string(),
-                            message: format!("the file has only {} columns", headers.len()),
-                        })
-                    }
-                }
-                ColumnRef::Name(n) => {
-                    let nk = normalise(n).0;
-                    headers
-                        .iter()
-                        .position(|h| h == n)
-                        .or_else(|| keys.iter().position(|(k, _)| *k == nk))
-                        .ok_or_else(|| Error::Unknown {
-                            what: format!("{what} column"),
-                            name: n.clone(),
-                            valid: headers.clone(),
-                        })
-                }
-            }
-        };
-
-        // Time column.
-        let time_column = if opts.ignore_time {
-            None
-        } else if let Some(spec) = &opts.time_column {
-            Some(resolve(spec, "time")?)
-        } else {
-            keys.iter().position(|(k, _)| is_time_name(k))
-        };
-
-        // Axis columns.
-        let mut axes: [Option<AxisColumn>; 3] = Default::default();
-        let explicit = opts.axes.iter().any(|a| a.is_some());
-        let mut assumed_z = false;
-        let unit_for = |idx: usize| -> Result<Units> {
-            if let Some(u) = opts.units {
-                return Ok(u);
-            }
-            match &keys[idx].1 {
-                None => Ok(Units::MetersPerS2),
-                Some(u) => Units::parse(u).ok_or_else(|| Error::Parse {
-                    path: path.clone(),
-                    line: header_line_no,
-                    column: Some(idx + 1),
-                    message: format!(
-                        "unknown units `{u}` in header `{}` (valid: m/s2, g, mm/s2)",
-                        headers[idx]
-                    ),
-                }),
-            }
-        };
-        if explicit {
-            for (i, spec) in opts.axes.iter().enumerate() {
-                if let Some(spec) = spec {
-                    let idx = resolve(spec, ["x", "y", "z"][i])?;
-                    let units = unit_for(idx)?;
-                    let sign = if spec.flip { -1.0 } else { 1.0 };
-                    axes[i] = Some(AxisColumn {
-                        index: idx,
-                        header: headers[idx].clone(),
-                        scale: sign * units.to_m_s2(),
-                        units,
-                    });
-                }
-            }
-        } else {
-            for (idx, (k, _)) in keys.iter().enumerate() {
-                if let Some(a) = axis_of_name(k) {
-                    if axes[a].is_none() {
-                        let units = unit_for(idx)?;
-                        axes[a] = Some(AxisColumn {
-                            index: idx,
-                            header: headers[idx].clone(),
-                            scale: units.to_m_s2(),
-                            units,
-                        });
-                    }
-                }
-            }
-            if axes.iter().all(|a| a.is_none()) {
-                let data_cols: Vec<usize> = (0..headers.len())
-                    .filter(|&i| Some(i) != time_column)
-                    .collect();
-                if data_cols.len() == 1 {
-                    let idx = data_cols[0];
-                    let units = unit_for(idx)?;
-                    axes[2] = Some(AxisColumn {
-                        index: idx,
-                        header: headers[idx].clone(),
-                        scale: units.to_m_s2(),
-                        units,
-                    });
-                    assumed_z = true;
-                } else {
-                    return Err(Error::Input {
-                        path: Some(path),
-                        message: format!(
-                            "no axis columns recognised in header [{}]; name them x/y/z (or ax, acc_x, ...) or choose them with --x/--y/--z",
-                            headers.join(", ")
-                        ),
-                    });
-                }
-            }
-        }
-        if let (Some(t), true) = (
-            time_column,
-            axes.iter().flatten().any(|a| Some(a.index) == time_column),
-        ) {
+        let (text, encoding) = encoding::decode(path, inner)?;
+        let mut lines = LineReader::new(text);
+        let (layout, pending) = Layout::detect(path, &mut lines, encoding, opts)?;
+        let max_accel = opts.max_accel_m_s2.unwrap_or(DEFAULT_MAX_ACCEL_M_S2);
+        if max_accel.is_nan() || max_accel <= 0.0 {
             return Err(Error::Argument {
-                what: "axis column".into(),
-                value: headers[t].clone(),
-                message: "is also the time column".into(),
+                what: "acceleration bound".into(),
+                value: max_accel.to_string(),
+                message: "must be a positive number of m/s^2".into(),
             });
         }
-        if time_column.is_none() && opts.rate.is_none() {
-            return Err(Error::Input {
-                path: Some(path),
-                message: "no time column found and no sample rate given (use --rate HZ)".into(),
-            });
-        }
-        if let Some(r) = opts.rate {
-            if !(r.is_finite() && r > 0.0) {
-                return Err(Error::Argument {
-                    what: "sample rate".into(),
-                    value: r.to_string(),
-                    message: "must be a positive number of Hz".into(),
-                });
-            }
-        }
-
-        let info = CsvInfo {
-            delimiter,
-            decimal_comma,
-            time_column: time_column.map(|i| (i, headers[i].clone())),
-            axes,
-            metadata,
-            assumed_z,
-        };
         let mut src = CsvSource {
-            path,
+            path: path.to_path_buf(),
             lines,
-            fields: Vec::with_capacity(headers.len()),
-            info,
-            fs: opts.rate.unwrap_or(0.0),
-            step: opts.rate.map(|r| 1.0 / r).unwrap_or(0.0),
+            fields: Vec::with_capacity(layout.headers.len()),
+            layout,
+            pending: pending.into(),
+            fs: 0.0,
+            rate_origin: Origin::Default,
+            step: 0.0,
             t0: 0.0,
             lookahead: VecDeque::new(),
             prev: None,
@@ -539,32 +369,26 @@ impl CsvSource {
             block_len: opts.block_len.unwrap_or(DEFAULT_BLOCK_LEN).max(1),
             done: false,
             resample: opts.resample,
-            needed_fields: 0,
+            max_accel,
+            gaps: GapSummary::default(),
+            rate_note: None,
         };
-        src.needed_fields = src
-            .info
-            .axes
-            .iter()
-            .flatten()
-            .map(|a| a.index)
-            .chain(src.info.time_column.as_ref().map(|c| c.0))
-            .max()
-            .unwrap_or(0)
-            + 1;
-        src.prime(opts)?;
+        src.fill_lookahead()?;
+        src.fix_rate(opts)?;
+        if !opts.no_unit_check {
+            src.check_units()?;
+        }
         Ok(src)
     }
-}
 
-impl CsvSource {
     /// Path of the log.
     pub fn path(&self) -> &Path {
         &self.path
     }
 
-    /// What was found in the header.
-    pub fn info(&self) -> &CsvInfo {
-        &self.info
+    /// What was found in the header (the layout).
+    pub fn info(&self) -> &Layout {
+        &self.layout
     }
 
     /// Number of data rows read so far.
@@ -577,6 +401,123 @@ impl CsvSource {
         self.t0
     }
 
+    /// Where the sample rate came from.
+    pub fn rate_origin(&self) -> Origin {
+        self.rate_origin
+    }
+
+    /// Gaps filled by resampling so far.
+    pub fn gaps(&self) -> &GapSummary {
+        &self.gaps
+    }
+
+    /// How the log was read, one note per setting with where it came from
+    /// (complete once the record has been read).
+    pub fn notes(&self) -> Vec<String> {
+        let l = &self.layout;
+        let mut n = Vec::new();
+        if l.encoding != Encoding::Utf8 {
+            n.push(format!("text decoded from {}", l.encoding.name()));
+        }
+        n.push(format!(
+            "columns separated by {}{}{}",
+            l.delimiter.name(),
+            if l.decimal_comma {
+                ", decimal comma accepted"
+            } else {
+                ""
+            },
+            match l.delimiter_origin {
+                Origin::Option => " (as given)",
+                Origin::Header => " (sep= line)",
+                _ => "",
+            }
+        ));
+        match l.header {
+            HeaderKind::Row { line } => n.push(format!("header on line {line}")),
+            HeaderKind::Comment { line } => {
+                n.push(format!("header taken from the comment on line {line}"))
+            }
+            HeaderKind::None => n.push("no header row: columns known by number".into()),
+        }
+        if let Some(u) = l.units_row {
+            n.push(format!("units row on line {u}"));
+        }
+        for (i, c) in l.axes.iter().enumerate() {
+            let ax = ["x", "y", "z"][i];
+            match c {
+                Some(c) => n.push(format!(
+                    "{ax} from column {} `{}` ({}{}, units from {}{})",
+                    c.index + 1,
+                    c.header,
+                    c.units.name(),
+                    if c.scale < 0.0 { ", sign flipped" } else { "" },
+                    c.units_origin.describe(),
+                    if c.explicit {
+                        ", as named"
+                    } else {
+                        ", recognised by name"
+                    }
+                )),
+                None if l.excluded[i] => n.push(format!("{ax} excluded as asked")),
+                None => {}
+            }
+        }
+        if l.assumed_z {
+            n.push("single unnamed data column taken as z (vertical)".into());
+        }
+        match &l.time {
+            Some(t) => n.push(format!(
+                "time from column {} `{}` ({}, from {})",
+                t.index + 1,
+                t.header,
+                t.format.name(),
+                t.origin.describe()
+            )),
+            None => n.push("no time column".into()),
+        }
+        n.push(format!(
+            "sample rate {} Hz (from {})",
+            self.fs,
+            match self.rate_origin {
+                Origin::Values => "the time stamps".into(),
+                o => o.describe(),
+            }
+        ));
+        if let Some(r) = &self.rate_note {
+            n.push(r.clone());
+        }
+        if self.resample {
+            let g = &self.gaps;
+            if g.count == 0 {
+                n.push("resampled onto a uniform grid; no gaps longer than 1.5 steps".into());
+            } else {
+                let (len, line, t) = g.longest.unwrap_or_default();
+                let listed: Vec<String> = g
+                    .first
+                    .iter()
+                    .map(|(line, t, d)| format!("{d:.4} s before line {line} (t = {t:.3} s)"))
+                    .collect();
+                n.push(format!(
+                    "resampling filled {} gaps, {:.4} s in total, longest {len:.4} s before line {line} (t = {t:.3} s): {}{}",
+                    g.count,
+                    g.total_s,
+                    listed.join("; "),
+                    if g.count as usize > listed.len() { "; ..." } else { "" }
+                ));
+            }
+        }
+        if let Some((s, line)) = l.metadata_samples {
+            if self.done && !self.resample && s != self.emitted {
+                n.push(format!(
+                    "WARNING: metadata line {line} declares {s} samples, the file holds {} (truncated or edited?)",
+                    self.emitted
+                ));
+            }
+        }
+        n
+    }
+
     fn parse_err(&self, line: u64, column: Option<usize>, message: String) -> Error {
         Error::Parse {
             path: self.path.clone(),
@@ -586,8 +527,11 @@ impl CsvSource {
         }
     }
 
-    /// Read and parse the next data row from the file (not the look-ahead).
-    fn read_row(&mut self) -> Result<Option<(u64, f64, [f64; 3])>> {
+    /// Read and parse the next data row (the detection's rows first).
+    fn read_row(&mut self) -> Result<Option<Row>> {
+        if let Some((n, bytes)) = self.pending.pop_front() {
+            return self.parse_row(n, &bytes).map(Some);
+        }
         loop {
             let (line_no, line) = match self.lines.next_line() {
                 Ok(Some(l)) => l,
@@ -600,68 +544,45 @@ impl CsvSource {
                 Some(i) if line[i] == b'#' => continue,
                 _ => {}
             }
-            split_fields(line, self.info.delimiter, &mut self.fields);
-            let needed = self.needed_fields;
-            if self.fields.len() < needed {
-                let got = self.fields.len();
-                return Err(self.parse_err(
-                    line_no,
-                    Some(got + 1),
-                    format!("row has {got} fields, expected at least {needed} (truncated line?)"),
-                ));
+            // `line` borrows the reader's buffer; parse_row needs &mut self
+            // only for the field buffer, so split the borrow by hand
+            let mut fields = std::mem::take(&mut self.fields);
+            let r = parse_row_with(
+                &self.layout,
+                &self.path,
+                self.rows,
+                self.fs,
+                self.max_accel,
+                &mut fields,
+                line_no,
+                line,
+            );
+            self.fields = fields;
+            if r.is_ok() {
+                self.rows += 1;
             }
-            let dc = self.info.decimal_comma;
-            let mut t = f64::NAN;
-            let mut vals = [0.0; 3];
-            let mut bad: Option<(usize, String, &[u8], bool)> = None;
-            if let Some((ti, name)) = &self.info.time_column {
-                let (a, b) = self.fields[*ti];
-                match parse_f64(&line[a..b], dc) {
-                    Some(v) if v.is_finite() => t = v,
-                    Some(_) => bad = Some((*ti, name.clone(), &line[a..b], true)),
-                    None => bad = Some((*ti, name.clone(), &line[a..b], false)),
-                }
-            }
-            if bad.is_none() {
-                for ax in 0..3 {
-                    let Some(col) = &self.info.axes[ax] else {
-                        continue;
-                    };
-                    let (a, b) = self.fields[col.index];
-                    match parse_f64(&line[a..b], dc) {
-                        // finite after the unit conversion too (1e308 g overflows)
-                        Some(v) if (v * col.scale).is_finite() => vals[ax] = v * col.scale,
-                        Some(_) => {
-                            bad = Some((col.index, col.header.clone(), &line[a..b], true));
-                            break;
-                        }
-                        None => {
-                            bad = Some((col.index, col.header.clone(), &line[a..b], false));
-                            break;
-                        }
-                    }
-                }
-            }
-            if let Some((idx, header, cell, non_finite)) = bad {
-                let shown = String::from_utf8_lossy(&cell[..cell.len().min(40)]).into_owned();
-                let is_time = self.info.time_column.as_ref().is_some_and(|c| c.0 == idx);
-                let what = if is_time { "time" } else { "value" };
-                let msg = if non_finite {
-                    format!("non-finite {what} `{shown}` in column `{header}`")
-                } else if shown.is_empty() {
-                    format!("empty cell in column `{header}`")
-                } else {
-                    format!("non-numeric {what} `{shown}` in column `{header}`")
-                };
-                return Err(self.parse_err(line_no, Some(idx + 1), msg));
-            }
-            self.rows += 1;
-            return Ok(Some((line_no, t, vals)));
+            return r.map(Some);
         }
     }
 
-    /// Fill the look-ahead and fix the sample rate and start time.
-    fn prime(&mut self, opts: &CsvOptions) -> Result<()> {
+    fn parse_row(&mut self, line_no: u64, line: &[u8]) -> Result<Row> {
+        let r = parse_row_with(
+            &self.layout,
+            &self.path,
+            self.rows,
+            self.fs,
+            self.max_accel,
+            &mut self.fields,
+            line_no,
+            line,
+        );
+        if r.is_ok() {
+            self.rows += 1;
+        }
+        r
+    }
+
+    fn fill_lookahead(&mut self) -> Result<()> {
         while self.lookahead.len() < LOOKAHEAD_ROWS {
             match self.read_row()? {
                 Some(r) => self.lookahead.push_back(r),
@@ -674,11 +595,32 @@ impl CsvSource {
                 message: "no data rows after the header".into(),
             });
         }
-        let Some(ti) = self.info.time_column.as_ref().map(|c| c.0) else {
+        Ok(())
+    }
+
+    /// Fix the sample rate and start time: option > metadata > time stamps,
+    /// every stated rate checked against the time stamps.
+    fn fix_rate(&mut self, opts: &CsvOptions) -> Result<()> {
+        let given: Option<(f64, Origin)> = opts.rate.map(|r| (r, Origin::Option)).or(self
+            .layout
+            .metadata_rate
+            .map(|(r, line)| (r, Origin::Metadata { line })));
+        if let (Some(r), Some((m, line))) = (opts.rate, self.layout.metadata_rate) {
+            if ((m - r) / r).abs() > JITTER_TOLERANCE {
+                self.rate_note = Some(format!(
+                    "the given rate {r} Hz overrides metadata line {line} ({m} Hz)"
+                ));
+            }
+        }
+        let Some(tc) = self.layout.time.clone() else {
+            let (r, o) = given.expect("checked by the layout: a rate without a time column");
+            self.fs = r;
+            self.step = 1.0 / r;
+            self.rate_origin = o;
             self.t0 = 0.0;
             return Ok(());
         };
-        // Validate monotonic time inside the look-ahead first (clear message).
+        let ti = tc.index;
         let rows: Vec<(u64, f64)> = self.lookahead.iter().map(|r| (r.0, r.1)).collect();
         for w in rows.windows(2) {
             if w[1].1 <= w[0].1 {
@@ -687,12 +629,15 @@ impl CsvSource {
         }
         self.t0 = rows[0].1;
         if rows.len() < 2 {
-            if opts.rate.is_none() {
+            let Some((r, o)) = given else {
                 return Err(Error::Input {
                     path: Some(self.path.clone()),
                     message: "only one data row: cannot establish the sample rate".into(),
                 });
-            }
+            };
+            self.fs = r;
+            self.step = 1.0 / r;
+            self.rate_origin = o;
             return Ok(());
         }
         let n = rows.len();
@@ -708,42 +653,141 @@ impl CsvSource {
                 ),
             ));
         }
-        let step = if self.resample {
-            opts.rate.map(|r| 1.0 / r).unwrap_or(mean_step)
-        } else {
-            mean_step
-        };
-        if let Some(r) = opts.rate {
-            let implied = 1.0 / mean_step;
+        let implied = 1.0 / mean_step;
+        // seconds were assumed: a slow spacing is refused unless a stated
+        // rate confirms the seconds reading
+        // (when resampling, the mean spacing of irregular stamps only has to
+        // be within a factor 2 of the stated rate)
+        let confirmed = given.is_some_and(|(r, _)| {
+            let q = implied / r;
+            if self.resample {
+                (0.5..=2.0).contains(&q)
+            } else {
+                (q - 1.0).abs() <= JITTER_TOLERANCE
+            }
+        });
+        if tc.origin == Origin::Default && implied < MIN_ASSUMED_SECONDS_RATE_HZ && !confirmed {
+            return Err(self.unstated_time_units_err(&tc, rows[1].0, mean_step));
+        }
+        if let Some((r, o)) = given {
             if ((implied - r) / r).abs() > JITTER_TOLERANCE && !self.resample {
+                let from = match o {
+                    Origin::Metadata { line } => format!("metadata line {line}"),
+                    _ => "the given sample rate".into(),
+                };
                 return Err(Error::Argument {
                     what: "sample rate".into(),
                     value: format!("{r}"),
                     message: format!(
-                        "--rate disagrees with the time stamps of {}, which imply {implied:.4} Hz",
+                        "{from} disagrees with the time stamps of {}, which imply {implied:.4} Hz",
                         self.path.display()
                     ),
-                });
+                }
+                .with_fixes(vec![Fix::IgnoreTime { rate_hz: r }]));
             }
         }
-        self.step = step;
-        self.fs = match opts.rate {
-            Some(r) => r,
+        self.step = match (self.resample, given) {
+            (true, Some((r, _))) => 1.0 / r,
+            _ => mean_step,
+        };
+        match given {
+            Some((r, o)) => {
+                self.fs = r;
+                self.rate_origin = o;
+                self.step = 1.0 / r;
+            }
             None => {
-                let fs = 1.0 / step;
+                let fs = 1.0 / self.step;
                 // time stamps printed with few digits: snap to a near rate
                 let snapped = (fs * 1000.0).round() / 1000.0;
-                if ((snapped - fs) / fs).abs() < 1e-6 {
+                self.fs = if ((snapped - fs) / fs).abs() < 1e-6 {
                     snapped
                 } else {
                     fs
-                }
+                };
+                self.rate_origin = Origin::Values;
             }
-        };
-        if opts.rate.is_some() {
-            self.step = 1.0 / self.fs;
         }
         Ok(())
+    }
+
+    /// A time column read as seconds (nothing stated) whose spacing gives
+    /// an implausibly low rate: name the units that fit.
+    fn unstated_time_units_err(&self, tc: &TimeColumn, line: u64, step: f64) -> Error {
+        let mut fixes = Vec::new();
+        let mut readings = vec![format!("{:.4} Hz if in seconds", 1.0 / step)];
+        for u in [
+            TimeUnit::Milliseconds,
+            TimeUnit::Microseconds,
+            TimeUnit::Nanoseconds,
+        ] {
+            let r = 1.0 / (step * u.to_s());
+            if (MIN_ASSUMED_SECONDS_RATE_HZ..=50_000.0).contains(&r) {
+                // stamps printed to whole units: show the rate as read
+                let shown = if (r - r.round()).abs() < 1e-6 * r {
+                    r.round()
+                } else {
+                    (r * 1000.0).round() / 1000.0
+                };
+                readings.push(format!("{shown} Hz if in {}", u.name()));
+                fixes.push(Fix::TimeUnits(u.name()));
+                fixes.push(Fix::IgnoreTime { rate_hz: shown });
+                break;
+            }
+        }
+        if fixes.is_empty() {
+            fixes.push(Fix::TimeUnits("ms"));
+        }
+        self.parse_err(
+            line,
+            Some(tc.index + 1),
+            format!(
+                "time column `{}` states no units and its stamps step by {step} ({}); a whole-body vibration log needs at least {MIN_ASSUMED_SECONDS_RATE_HZ} Hz",
+                tc.header,
+                readings.join(", ")
+            ),
+        )
+        .with_fixes(fixes)
+    }
+
+    /// The gravity plausibility check of the units ([`super::plausible`]).
+    fn check_units(&self) -> Result<()> {
+        let present = [0, 1, 2].map(|i| self.layout.axes[i].is_some());
+        let mut stats = GravityStats::default();
+        for r in &self.lookahead {
+            let mut v = r.2;
+            for i in 0..3 {
+                if !present[i] {
+                    v[i] = 0.0;
+                }
+            }
+            stats.push(&v);
+        }
+        let Some(f) = gravity_check(&stats, &self.layout.axes) else {
+            return Ok(());
+        };
+        let raw = f.mean_m_s2 / f.current.to_m_s2();
+        let first = self.lookahead.front().map(|r| r.0).unwrap_or(1);
+        let last = self.lookahead.back().map(|r| r.0).unwrap_or(1);
+        Err(Error::Input {
+            path: Some(self.path.clone()),
+            message: format!(
+                "implausible units: the mean acceleration vector over lines {first}-{last} has magnitude {raw:.4} {} ({:.4} m/s^2 = {:.3} g), but gravity alone gives 1 g; the values look like {} (the units in force are {}, from {})",
+                f.current.name(),
+                f.mean_m_s2,
+                f.mean_m_s2 / STANDARD_GRAVITY_M_S2,
+                f.likely.name(),
+                f.current.name(),
+                self.layout
+                    .axes
+                    .iter()
+                    .flatten()
+                    .next()
+                    .map(|a| a.units_origin.describe())
+                    .unwrap_or_default(),
+            ),
+        }
+        .with_fixes(vec![Fix::Units(f.likely.name()), Fix::KeepUnits(f.current.name())]))
     }
 
     fn time_order_err(&self, line: u64, ti: usize, t: f64, prev: f64) -> Error {
@@ -757,12 +801,173 @@ impl CsvSource {
         )
     }
 
-    fn next_raw(&mut self) -> Result<Option<(u64, f64, [f64; 3])>> {
+    fn next_raw(&mut self) -> Result<Option<Row>> {
         if let Some(r) = self.lookahead.pop_front() {
             return Ok(Some(r));
         }
         self.read_row()
     }
+
+    fn note_gap(&mut self, line: u64, t: f64, dt: f64) {
+        if dt <= 1.5 * self.step {
+            return;
+        }
+        let g = &mut self.gaps;
+        g.count += 1;
+        g.total_s += dt - self.step;
+        if g.longest.is_none_or(|l| dt > l.0) {
+            g.longest = Some((dt, line, t - self.t0));
+        }
+        if g.first.len() < GAPS_LISTED {
+            g.first.push((line, t - self.t0, dt));
+        }
+    }
+}
+
+/// Parse one data row with the layout. `row_index` and `fs` give the time
+/// of a row without a time column (for messages).
+#[allow(clippy::too_many_arguments)]
+fn parse_row_with(
+    layout: &Layout,
+    path: &Path,
+    row_index: u64,
+    fs: f64,
+    max_accel: f64,
+    fields: &mut Vec<(usize, usize)>,
+    line_no: u64,
+    line: &[u8],
+) -> Result<Row> {
+    let perr = |column: Option<usize>, message: String| Error::Parse {
+        path: path.to_path_buf(),
+        line: line_no,
+        column,
+        message,
+    };
+    split(line, layout.delimiter, fields);
+    let needed = layout.needed_fields;
+    if fields.len() < needed {
+        let got = fields.len();
+        return Err(perr(
+            Some(got + 1),
+            format!("row has {got} fields, expected at least {needed} (truncated line?)"),
+        ));
+    }
+    let dc = layout.decimal_comma;
+    let cell_text = |c: &[u8]| String::from_utf8_lossy(&c[..c.len().min(40)]).into_owned();
+    let mut t = f64::NAN;
+    if let Some(tc) = &layout.time {
+        let (a, b) = fields[tc.index];
+        let cell = &line[a..b];
+        let v = match tc.format {
+            TimeFormat::Numeric(u) => parse_f64(cell, dc).map(|v| v * u.to_s()),
+            TimeFormat::DateTime => parse_datetime(cell),
+            TimeFormat::TimeOfDay => parse_time_of_day(cell),
+        };
+        match v {
+            Some(v) if v.is_finite() => t = v,
+            Some(_) => {
+                return Err(perr(
+                    Some(tc.index + 1),
+                    format!(
+                        "non-finite time `{}` in column `{}`",
+                        cell_text(cell),
+                        tc.header
+                    ),
+                ))
+            }
+            None if cell.is_empty() => {
+                return Err(perr(
+                    Some(tc.index + 1),
+                    format!("empty cell in column `{}`", tc.header),
+                ))
+            }
+            None => {
+                return Err(perr(
+                    Some(tc.index + 1),
+                    format!(
+                        "non-numeric time `{}` in column `{}` (read as {})",
+                        cell_text(cell),
+                        tc.header,
+                        tc.format.name()
+                    ),
+                ))
+            }
+        }
+    }
+    let mut vals = [0.0; 3];
+    for ax in 0..3 {
+        let Some(col) = &layout.axes[ax] else {
+            continue;
+        };
+        let (a, b) = fields[col.index];
+        let cell = &line[a..b];
+        match parse_f64(cell, dc) {
+            // finite after the unit conversion too (1e308 g overflows)
+            Some(v) if (v * col.scale).is_finite() => {
+                let si = v * col.scale;
+                if si.abs() > max_accel {
+                    let when = if t.is_nan() {
+                        format!("t = {:.4} s", row_index as f64 / fs)
+                    } else {
+                        format!("time stamp {t}")
+                    };
+                    return Err(perr(
+                        Some(col.index + 1),
+                        format!(
+                            "value {} {} in column `{}` ({when}) is {:.4e} m/s^2 = {:.1} g, beyond the plausibility bound of {:.1} g (a sensor fault, an export artefact or wrong units?)",
+                            cell_text(cell),
+                            col.units.name(),
+                            col.header,
+                            si,
+                            si / STANDARD_GRAVITY_M_S2,
+                            max_accel / STANDARD_GRAVITY_M_S2
+                        ),
+                    )
+                    .with_fixes(vec![Fix::MaxAccel]));
+                }
+                vals[ax] = si;
+            }
+            Some(_) => {
+                return Err(perr(
+                    Some(col.index + 1),
+                    format!(
+                        "non-finite value `{}` in column `{}`",
+                        cell_text(cell),
+                        col.header
+                    ),
+                ))
+            }
+            None if cell.is_empty() => {
+                return Err(perr(
+                    Some(col.index + 1),
+                    format!("empty cell in column `{}`", col.header),
+                ))
+            }
+            None => {
+                let shown = cell_text(cell);
+                let hint = if layout.delimiter != Delimiter::Whitespace
+                    && shown.split_whitespace().count() > 1
+                {
+                    Some(Fix::Delimiter)
+                } else {
+                    None
+                };
+                let e = perr(
+                    Some(col.index + 1),
+                    format!(
+                        "non-numeric value `{shown}` in column `{}` (columns separated by {})",
+                        col.header,
+                        layout.delimiter.name()
+                    ),
+                );
+                return Err(match hint {
+                    Some(h) => e.with_fixes(vec![h]),
+                    None => e,
+                });
+            }
+        }
+    }
+    Ok((line_no, t, vals))
 }
 
 impl Source for CsvSource {
@@ -771,7 +976,7 @@ impl Source for CsvSource {
     }
 
     fn axes(&self) -> [bool; 3] {
-        [0, 1, 2].map(|i| self.info.axes[i].is_some())
+        [0, 1, 2].map(|i| self.layout.axes[i].is_some())
     }
 
     fn label(&self) -> String {
@@ -785,7 +990,7 @@ impl Source for CsvSource {
         if self.done {
             return Ok(false);
         }
-        let ti = self.info.time_column.as_ref().map(|c| c.0);
+        let ti = self.layout.time.as_ref().map(|c| c.index);
         let mut n = 0;
         while n < self.block_len {
             let Some(row) = self.next_raw()? else {
@@ -805,12 +1010,13 @@ impl Source for CsvSource {
                                 line,
                                 Some(ti + 1),
                                 format!(
-                                    "time stamp {t} s is {:.6e} s after the previous row, {gap:.3e} nominal steps of {:.6e} s; --resample interpolates across at most {MAX_RESAMPLE_GAP_STEPS} steps (check the time column and --rate)",
+                                    "time stamp {t} s is {:.6e} s after the previous row, {gap:.3e} nominal steps of {:.6e} s; resampling interpolates across at most {MAX_RESAMPLE_GAP_STEPS} steps (check the time column and the sample rate)",
                                     t - tp,
                                     self.step
                                 ),
                             ));
                         }
+                        self.note_gap(line, t, t - tp);
                         // emit every grid point in (tp, t]
                         loop {
                             let g = self.t0 + self.grid_index as f64 * self.step;
@@ -831,14 +1037,16 @@ impl Source for CsvSource {
                     }
                     let dt = t - tp;
                     if ((dt - self.step) / self.step).abs() > JITTER_TOLERANCE {
-                        return Err(self.parse_err(
-                            line,
-                            Some(ti + 1),
-                            format!(
-                                "irregular sampling: step {dt:.6e} s differs from the nominal {:.6e} s ({} Hz) by more than 1 %; use --resample to interpolate onto a uniform grid",
-                                self.step, self.fs
-                            ),
-                        ));
+                        return Err(self
+                            .parse_err(
+                                line,
+                                Some(ti + 1),
+                                format!(
+                                    "irregular sampling: step {dt:.6e} s differs from the nominal {:.6e} s ({} Hz) by more than 1 %",
+                                    self.step, self.fs
+                                ),
+                            )
+                            .with_fixes(vec![Fix::Resample]));
                     }
                 }
                 (Some(_), None) if self.resample => {
@@ -916,9 +1124,10 @@ mod tests {
     fn semicolon_decimal_comma_and_header_units() {
         let text = "# logger: test\n# rate: 100\ntime;acc_x [g];acc_z [m/s2]\n0,00;0,5;1,0\n0,01;-0,5;2,0\n0,02;0;3\n";
         let mut s = open_str(text, &CsvOptions::default()).unwrap();
-        assert_eq!(s.info().delimiter, b';');
+        assert_eq!(s.info().delimiter, Delimiter::Byte(b';'));
         assert_eq!(s.sample_rate(), 100.0);
         assert_eq!(s.info().metadata.len(), 2);
+        assert_eq!(s.rate_origin(), Origin::Metadata { line: 2 });
         let d = read_all(&mut s).unwrap();
         assert!((d[0][0] - 0.5 * STANDARD_GRAVITY_M_S2).abs() < 1e-12);
         assert_eq!(d[2], vec![1.0, 2.0, 3.0]);
@@ -953,5 +1162,222 @@ mod tests {
         for (i, v) in d[2].iter().enumerate() {
             assert!((v - i as f64).abs() < 1e-9, "{i}: {v}");
         }
+    }
+
+    fn opts_rate(r: f64) -> CsvOptions {
+        CsvOptions {
+            rate: Some(r),
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn whitespace_columns_and_decimal_comma() {
+        let text = "  x   y\tz\n 0.5  -1 \t 2\n1.5 2 3\n";
+        let mut s = open_str(text, &opts_rate(100.0)).unwrap();
+        assert_eq!(s.info().delimiter, Delimiter::Whitespace);
+        let d = read_all(&mut s).unwrap();
+        assert_eq!(d, [vec![0.5, 1.5], vec![-1.0, 2.0], vec![2.0, 3.0]]);
+        // tab file with decimal commas
+        let mut s = open_str("x\tz\n0,5\t1,25\n", &opts_rate(100.0)).unwrap();
+        assert!(s.info().decimal_comma);
+        assert_eq!(read_all(&mut s).unwrap()[2], vec![1.25]);
+        // forced delimiter
+        let o = CsvOptions {
+            delimiter: Some(Delimiter::Byte(b'|')),
+            ..opts_rate(10.0)
+        };
+        let mut s = open_str("x|z\n1|2\n", &o).unwrap();
+        assert_eq!(read_all(&mut s).unwrap()[2], vec![2.0]);
+    }
+
+    #[test]
+    fn naming_one_axis_keeps_the_others() {
+        let text = "x,y,z\n1,2,3\n4,5,6\n";
+        let spec = |s: &str| Some(s.parse::<ColumnSpec>().unwrap());
+        // flip x only
+        let o = CsvOptions {
+            axes: [spec("-x"), None, None],
+            ..opts_rate(10.0)
+        };
+        let d = read_all(&mut open_str(text, &o).unwrap()).unwrap();
+        assert_eq!(d, [vec![-1.0, -4.0], vec![2.0, 5.0], vec![3.0, 6.0]]);
+        // swap x and y; z stays
+        let o = CsvOptions {
+            axes: [spec("y"), spec("x"), None],
+            ..opts_rate(10.0)
+        };
+        let d = read_all(&mut open_str(text, &o).unwrap()).unwrap();
+        assert_eq!(d, [vec![2.0, 5.0], vec![1.0, 4.0], vec![3.0, 6.0]]);
+        // exclude y
+        let o = CsvOptions {
+            axes: [None, spec("none"), None],
+            ..opts_rate(10.0)
+        };
+        let s = open_str(text, &o).unwrap();
+        assert_eq!(s.axes(), [true, false, true]);
+        assert!(s.info().excluded[1]);
+        // x taken from column y while y is still recognised there: refused
+        let o = CsvOptions {
+            axes: [spec("2"), None, None],
+            ..opts_rate(10.0)
+        };
+        let e = open_str(text, &o).unwrap_err();
+        assert!(e.to_string().contains("both x"), "{e}");
+        assert_eq!(e.fixes(), &[Fix::ChooseAxes]);
+    }
+
+    #[test]
+    fn millisecond_time_column_is_never_read_as_seconds() {
+        let mut text = String::from("time,z\n");
+        for i in 0..50 {
+            text.push_str(&format!("{},{}\n", 2 * i, 9.8 + (i % 3) as f64 * 0.01));
+        }
+        let e = open_str(&text, &CsvOptions::default()).unwrap_err();
+        let m = e.to_string();
+        assert!(m.contains("500 Hz if in ms"), "{m}");
+        assert_eq!(
+            e.fixes(),
+            &[Fix::TimeUnits("ms"), Fix::IgnoreTime { rate_hz: 500.0 }]
+        );
+        // a given rate does not bypass it
+        assert!(open_str(&text, &opts_rate(500.0)).is_err());
+        let o = CsvOptions {
+            time_units: Some(TimeUnit::Milliseconds),
+            ..Default::default()
+        };
+        assert_eq!(open_str(&text, &o).unwrap().sample_rate(), 500.0);
+        // stated by the name or the header unit
+        for h in ["time_ms", "time [ms]", "timestamp_ms"] {
+            let t = text.replacen("time", h, 1);
+            assert_eq!(
+                open_str(&t, &CsvOptions::default()).unwrap().sample_rate(),
+                500.0,
+                "{h}"
+            );
+        }
+        // a nanosecond epoch column beside seconds_elapsed (phone apps): the
+        // column with stated units wins
+        let mut t = String::from("time,seconds_elapsed,z,y,x\n");
+        for i in 0..50u64 {
+            t.push_str(&format!(
+                "{},{},0.1,0.2,9.8\n",
+                1_700_000_000_000_000_000u64 + i * 10_000_000,
+                i as f64 * 0.01
+            ));
+        }
+        let s = open_str(&t, &CsvOptions::default()).unwrap();
+        assert_eq!(s.sample_rate(), 100.0);
+        assert_eq!(s.info().time.as_ref().unwrap().header, "seconds_elapsed");
+    }
+
+    #[test]
+    fn units_row_metadata_and_precedence() {
+        let text = "time,x,z\n[s],[g],[g]\n0,0,1\n0.01,0,1\n0.02,0,1\n";
+        let s = open_str(text, &CsvOptions::default()).unwrap();
+        assert_eq!(s.info().units_row, Some(2));
+        assert_eq!(s.info().axes[2].as_ref().unwrap().units, Units::G);
+        // metadata units and rate (no time column)
+        let text = "# units: g\n# sample_rate_hz: 200\n# samples: 3\nz\n1\n1.01\n0.99\n";
+        let mut s = open_str(text, &CsvOptions::default()).unwrap();
+        assert_eq!(s.sample_rate(), 200.0);
+        assert_eq!(
+            s.info().axes[2].as_ref().unwrap().units_origin,
+            Origin::Metadata { line: 1 }
+        );
+        read_all(&mut s).unwrap();
+        assert!(!s.notes().iter().any(|n| n.contains("WARNING")));
+        // the option wins, and says so
+        let s = open_str(text, &opts_rate(400.0)).unwrap();
+        assert_eq!(s.sample_rate(), 400.0);
+        assert!(s
+            .notes()
+            .iter()
+            .any(|n| n.contains("overrides metadata line 2")));
+        // declared sample count not met: flagged
+        let mut s = open_str(
+            &text.replace("samples: 3", "samples: 30"),
+            &CsvOptions::default(),
+        )
+        .unwrap();
+        read_all(&mut s).unwrap();
+        assert!(s.notes().iter().any(|n| n.contains("declares 30 samples")));
+        // metadata contradicting the header: refused
+        let e = open_str("# units: m/s2\nz [g]\n1\n1\n", &opts_rate(100.0)).unwrap_err();
+        assert!(e.to_string().contains("contradicts itself"), "{e}");
+    }
+
+    #[test]
+    fn numpy_comment_header_and_headerless() {
+        let text = "# t ax az\n0.0 0.1 9.8\n0.01 0.2 9.7\n0.02 0.1 9.9\n";
+        let mut s = open_str(text, &CsvOptions::default()).unwrap();
+        assert_eq!(s.info().header, HeaderKind::Comment { line: 1 });
+        assert_eq!(read_all(&mut s).unwrap()[2], vec![9.8, 9.7, 9.9]);
+        // MATLAB dlmwrite: numbers only
+        let text = "0.1,0.2,9.8\n0.2,0.1,9.7\n";
+        let e = open_str(text, &opts_rate(100.0)).unwrap_err();
+        assert_eq!(e.fixes(), &[Fix::ChooseAxes]);
+        let spec = |s: &str| Some(s.parse::<ColumnSpec>().unwrap());
+        let o = CsvOptions {
+            axes: [spec("1"), spec("2"), spec("3")],
+            ..opts_rate(100.0)
+        };
+        let d = read_all(&mut open_str(text, &o).unwrap()).unwrap();
+        assert_eq!(d[2], vec![9.8, 9.7]);
+    }
+
+    #[test]
+    fn date_time_stamps() {
+        let mut text = String::from("Date/Time;z\n");
+        // 4 ms steps across midnight
+        for i in 0..25 {
+            let ms = 59_900 + i * 4;
+            let (day, mm, ss) = if ms < 60_000 {
+                (1, 59, ms)
+            } else {
+                (2, 0, ms - 60_000)
+            };
+            let hh = if day == 1 { 23 } else { 0 };
+            text.push_str(&format!(
+                "2024-05-0{day}T{hh:02}:{mm:02}:{:02}.{:03}Z;9,8\n",
+                ss / 1000,
+                ss % 1000
+            ));
+        }
+        let mut s = open_str(&text, &CsvOptions::default()).unwrap();
+        assert_eq!(s.sample_rate(), 250.0);
+        assert_eq!(read_all(&mut s).unwrap()[2].len(), 25);
+    }
+
+    #[test]
+    fn implausible_accel_is_an_error_with_line() {
+        let text = "z\n1\n9999\n";
+        let e = open_str(text, &opts_rate(100.0)).unwrap_err();
+        match e.root() {
+            Error::Parse { line, .. } => assert_eq!(*line, 3),
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(e.fixes(), &[Fix::MaxAccel]);
+        let o = CsvOptions {
+            max_accel_m_s2: Some(1e5),
+            ..opts_rate(100.0)
+        };
+        assert!(open_str(text, &o).is_ok());
+    }
+
+    #[test]
+    fn resample_lists_gaps() {
+        let text = "time,z\n0,0\n0.1,1\n0.2,2\n0.5,5\n0.6,6\n";
+        let o = CsvOptions {
+            resample: true,
+            ..opts_rate(10.0)
+        };
+        let mut s = open_str(text, &o).unwrap();
+        assert_eq!(read_all(&mut s).unwrap()[2].len(), 7);
+        let g = s.gaps();
+        assert_eq!(g.count, 1);
+        assert!((g.total_s - 0.2).abs() < 1e-9);
+        assert_eq!(g.first[0].0, 5);
+        assert!(s.notes().iter().any(|n| n.contains("filled 1 gaps")));
     }
 }

@@ -6,9 +6,17 @@
 //! block size and never on the record length.
 
 pub mod csv;
+pub mod encoding;
+pub mod layout;
 pub mod lines;
+pub mod plausible;
+pub mod time;
 
-pub use self::csv::{ColumnRef, ColumnSpec, CsvInfo, CsvOptions, CsvSource, Units};
+pub use self::csv::{
+    AxisColumn, ColumnRef, ColumnSpec, CsvInfo, CsvOptions, CsvSource, GapSummary, Units,
+};
+pub use self::layout::{Delimiter, Layout, Origin};
+pub use self::time::{TimeFormat, TimeUnit};
 
 use crate::error::Result;
 use serde::{Deserialize, Serialize};

@@ -1,0 +1,913 @@
+//! Layout of a text log, established once from its first lines and then
+//! applied to every row: encoding, delimiter, decimal mark, header (a row,
+//! a `#` comment line as numpy `savetxt` writes it, or none), a units row,
+//! `# key: value` metadata, the time column and its format, and the column,
+//! sign and units of each axis, each with where it came from
+//! ([`Origin`]).
+//!
+//! [`Layout::detect`] reads the lines up to and including the first data
+//! row, which it hands back so the row reader can parse it first; nothing
+//! else is buffered. A front end that wants a faster row parser can build
+//! on [`Layout`] alone.
+
+use super::csv::{AxisColumn, ColumnRef, ColumnSpec, CsvOptions, Units};
+use super::encoding::Encoding;
+use super::lines::{parse_f64, split_fields, LineError, LineReader, MAX_LINE_BYTES};
+use super::time::{parse_datetime, parse_time_of_day, TimeFormat, TimeUnit};
+use crate::error::{Error, Fix, Result};
+use std::path::Path;
+
+/// How the columns of a row are separated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Delimiter {
+    /// One byte (`,`, `;`, tab, `|`).
+    Byte(u8),
+    /// One or more spaces or tabs (numpy `savetxt`, MATLAB `save -ascii`,
+    /// fixed-width exports); leading and trailing blanks are ignored.
+    Whitespace,
+}
+
+impl Delimiter {
+    /// Name for notes and messages (`,`, `;`, `tab`, `whitespace`).
+    pub fn name(self) -> String {
+        match self {
+            Delimiter::Byte(b'\t') => "tab".into(),
+            Delimiter::Byte(b',') => "comma".into(),
+            Delimiter::Byte(b';') => "semicolon".into(),
+            Delimiter::Byte(b) => format!("`{}`", b as char),
+            Delimiter::Whitespace => "whitespace".into(),
+        }
+    }
+}
+
+impl std::str::FromStr for Delimiter {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "," | "comma" => Ok(Delimiter::Byte(b',')),
+            ";" | "semicolon" => Ok(Delimiter::Byte(b';')),
+            "\t" | "\\t" | "tab" => Ok(Delimiter::Byte(b'\t')),
+            "|" | "pipe" => Ok(Delimiter::Byte(b'|')),
+            " " | "space" | "whitespace" | "ws" => Ok(Delimiter::Whitespace),
+            _ => Err(Error::Unknown {
+                what: "delimiter".into(),
+                name: s.into(),
+                valid: ["comma", "semicolon", "tab", "pipe", "whitespace"]
+                    .map(String::from)
+                    .to_vec(),
+            }),
+        }
+    }
+}
+
+/// Where a setting of the layout came from (reported in the notes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Origin {
+    /// The caller's options (command line, fleet file).
+    Option,
+    /// A `# key: value` metadata line.
+    Metadata { line: u64 },
+    /// The header (a unit in brackets, or a column name such as `time_ms`).
+    Header,
+    /// The units row under the header.
+    UnitsRow { line: u64 },
+    /// The values themselves (date-time stamps, time stamps' spacing).
+    Values,
+    /// Nothing said otherwise.
+    Default,
+}
+
+impl Origin {
+    /// Short description (`option`, `metadata line 2`, `header`, ...).
+    pub fn describe(self) -> String {
+        match self {
+            Origin::Option => "option".into(),
+            Origin::Metadata { line } => format!("metadata line {line}"),
+            Origin::Header => "header".into(),
+            Origin::UnitsRow { line } => format!("units row, line {line}"),
+            Origin::Values => "values".into(),
+            Origin::Default => "default".into(),
+        }
+    }
+}
+
+/// Where the header came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HeaderKind {
+    /// The first non-comment line.
+    Row { line: u64 },
+    /// The last `#` comment line before the data (numpy `savetxt(header=...)`).
+    Comment { line: u64 },
+    /// No header: columns are known by 1-based index only.
+    None,
+}
+
+/// The time column.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeColumn {
+    /// 0-based column index.
+    pub index: usize,
+    pub header: String,
+    pub format: TimeFormat,
+    /// Where the format (or the unit) came from; [`Origin::Default`] means
+    /// seconds were assumed and are checked against the spacing at open.
+    pub origin: Origin,
+}
+
+/// The layout of a log (see the module documentation).
+#[derive(Debug, Clone)]
+pub struct Layout {
+    pub encoding: Encoding,
+    pub delimiter: Delimiter,
+    pub delimiter_origin: Origin,
+    /// `,` accepted as the decimal mark.
+    pub decimal_comma: bool,
+    pub header: HeaderKind,
+    /// Column names (`column 1`, ... without a header).
+    pub headers: Vec<String>,
+    /// Line of the units row, if any.
+    pub units_row: Option<u64>,
+    pub time: Option<TimeColumn>,
+    pub axes: [Option<AxisColumn>; 3],
+    /// Axes excluded by the caller.
+    pub excluded: [bool; 3],
+    /// `# key: value` metadata lines (key, value, line).
+    pub metadata: Vec<(String, String, u64)>,
+    /// Sample rate stated in the metadata (Hz, line).
+    pub metadata_rate: Option<(f64, u64)>,
+    /// Sample count stated in the metadata (count, line).
+    pub metadata_samples: Option<(u64, u64)>,
+    /// True when a single unnamed data column was taken as z.
+    pub assumed_z: bool,
+    /// Fields a data row must have (highest used column + 1).
+    pub needed_fields: usize,
+}
+
+/// The data rows [`Layout::detect`] had to read (line number, bytes; one,
+/// or two for a file without a header row), to be parsed first.
+pub type FirstRows = Vec<(u64, Vec<u8>)>;
+
+pub(crate) fn line_err(path: &Path, e: LineError) -> Error {
+    match e {
+        LineError::Io(io) => Error::io(path, io),
+        LineError::TooLong(line) => Error::Parse {
+            path: path.to_path_buf(),
+            line,
+            column: None,
+            message: format!("line longer than {MAX_LINE_BYTES} bytes (not a text log?)"),
+        },
+    }
+}
+
+/// Split a line by the delimiter into byte ranges (trimmed of blanks).
+pub fn split(line: &[u8], delim: Delimiter, fields: &mut Vec<(usize, usize)>) {
+    match delim {
+        Delimiter::Byte(d) => split_fields(line, d, fields),
+        Delimiter::Whitespace => {
+            fields.clear();
+            let mut i = 0;
+            let n = line.len();
+            loop {
+                while i < n && (line[i] == b' ' || line[i] == b'\t') {
+                    i += 1;
+                }
+                if i >= n {
+                    break;
+                }
+                let s = i;
+                while i < n && line[i] != b' ' && line[i] != b'\t' {
+                    i += 1;
+                }
+                fields.push((s, i));
+            }
+            if fields.is_empty() {
+                fields.push((0, 0));
+            }
+        }
+    }
+}
+
+fn cells(line: &str, delim: Delimiter) -> Vec<String> {
+    let mut f = Vec::new();
+    split(line.as_bytes(), delim, &mut f);
+    f.iter()
+        .map(|&(s, e)| line[s..e].trim().trim_matches('"').trim().to_string())
+        .collect()
+}
+
+/// Split a header name into its normalised key and a unit in `[..]` or `(..)`.
+pub(crate) fn normalise(name: &str) -> (String, Option<String>) {
+    let mut base = name.trim().to_string();
+    let mut unit = None;
+    for (open, close) in [('[', ']'), ('(', ')')] {
+        if let (Some(a), Some(b)) = (base.find(open), base.rfind(close)) {
+            if b > a {
+                unit = Some(base[a + 1..b].trim().to_string());
+                base = format!("{}{}", &base[..a], &base[b + 1..]);
+            }
+        }
+    }
+    let key: String = base
+        .to_ascii_lowercase()
+        .chars()
+        .filter(|c| c.is_ascii_alphanumeric())
+        .collect();
+    (key, unit)
+}
+
+/// Whether a normalised key names a time column, and the unit the name states.
+fn time_name(key: &str) -> Option<Option<TimeUnit>> {
+    use TimeUnit::*;
+    Some(match key {
+        "t" | "time" | "timestamp" | "ts" | "datetime" | "date" | "timeutc" | "utc"
+        | "timestamputc" | "clock" | "timeofday" => None,
+        "times" | "timesec" | "tsec" | "ts0" | "seconds" | "sec" | "secs" | "secondselapsed"
+        | "elapsed" | "elapsedtime" | "timeelapsed" | "elapseds" | "elapsedsec"
+        | "elapsedseconds" | "relativetime" | "timerelative" | "timestamps" => Some(Seconds),
+        "timems" | "tms" | "timestampms" | "elapsedms" | "millis" | "milliseconds"
+        | "timemillis" | "timemsec" => Some(Milliseconds),
+        "timeus" | "tus" | "timestampus" | "micros" | "microseconds" => Some(Microseconds),
+        "timens" | "tns" | "timestampns" | "nanos" | "nanoseconds" => Some(Nanoseconds),
+        _ => return None,
+    })
+}
+
+pub(crate) fn axis_of_name(key: &str) -> Option<usize> {
+    for (i, a) in ["x", "y", "z"].iter().enumerate() {
+        let candidates = [
+            a.to_string(),
+            format!("a{a}"),
+            format!("acc{a}"),
+            format!("accel{a}"),
+            format!("acceleration{a}"),
+            format!("{a}acc"),
+            format!("{a}accel"),
+            format!("{a}acceleration"),
+            format!("a{a}ms2"),
+            format!("linearacceleration{a}"),
+            format!("gforce{a}"),
+            format!("g{a}"),
+        ];
+        if candidates.iter().any(|c| c == key) {
+            return Some(i);
+        }
+    }
+    None
+}
+
+/// What one units-row or bracket cell says.
+enum UnitCell {
+    Empty,
+    Accel(Units),
+    Time(TimeUnit),
+    Other,
+}
+
+fn unit_cell(s: &str) -> UnitCell {
+    let t = s
+        .trim()
+        .trim_start_matches(['[', '(', '{'])
+        .trim_end_matches([']', ')', '}'])
+        .trim();
+    if t.is_empty() || t == "-" {
+        return UnitCell::Empty;
+    }
+    if let Some(u) = Units::parse(t) {
+        return UnitCell::Accel(u);
+    }
+    if let Some(u) = TimeUnit::parse(t) {
+        return UnitCell::Time(u);
+    }
+    UnitCell::Other
+}
+
+/// A cell that reads as data (a number or a time stamp).
+fn is_value(s: &str, decimal_comma: bool) -> bool {
+    let b = s.as_bytes();
+    parse_f64(b, decimal_comma).is_some()
+        || parse_datetime(b).is_some()
+        || parse_time_of_day(b).is_some()
+}
+
+/// Choose the delimiter that splits `header` and `data` into the same
+/// number of fields (at least two, the most of tab, `;`, `,` and runs of
+/// blanks, ties in that order); otherwise fall back to the header's
+/// characters.
+fn detect_delimiter(header: &str, data: Option<&str>) -> Delimiter {
+    let cands = [
+        Delimiter::Byte(b'\t'),
+        Delimiter::Byte(b';'),
+        Delimiter::Byte(b','),
+        Delimiter::Whitespace,
+    ];
+    if let Some(d) = data {
+        // the candidate giving the most fields, equal in header and data
+        // (ties to the earlier: `x, y` is comma-separated, not blank-separated)
+        let mut best: Option<(usize, Delimiter)> = None;
+        for c in cands {
+            let h = cells(header, c).len();
+            if h >= 2 && cells(d, c).len() == h && best.is_none_or(|b| h > b.0) {
+                best = Some((h, c));
+            }
+        }
+        if let Some((_, c)) = best {
+            return c;
+        }
+    }
+    if header.contains('\t') {
+        Delimiter::Byte(b'\t')
+    } else if header.contains(';') {
+        Delimiter::Byte(b';')
+    } else if header.contains(',') {
+        Delimiter::Byte(b',')
+    } else if cells(header.trim(), Delimiter::Whitespace).len() >= 2
+        && data.is_some_and(|d| cells(d, Delimiter::Whitespace).len() >= 2)
+    {
+        Delimiter::Whitespace
+    } else {
+        Delimiter::Byte(b',')
+    }
+}
+
+/// Sample rate in a metadata value (`500`, `500 Hz`, `500.0Hz`).
+fn parse_rate(v: &str) -> Option<f64> {
+    let t = v.trim();
+    let t = t
+        .strip_suffix("Hz")
+        .or_else(|| t.strip_suffix("hz"))
+        .or_else(|| t.strip_suffix("HZ"))
+        .unwrap_or(t)
+        .trim();
+    t.replace(',', ".").parse::<f64>().ok()
+}
+
+/// Metadata keys naming the sample rate (wbv writes `sample_rate_hz`).
+fn is_rate_key(k: &str) -> bool {
+    matches!(
+        k,
+        "samplerate"
+            | "sampleratehz"
+            | "samplingrate"
+            | "samplingratehz"
+            | "rate"
+            | "ratehz"
+            | "fs"
+            | "fshz"
+            | "samplingfrequency"
+            | "samplingfrequencyhz"
+            | "samplefrequency"
+    )
+}
+
+struct Lines<'a> {
+    path: &'a Path,
+    lines: &'a mut LineReader,
+}
+
+impl Lines<'_> {
+    /// Next line as text (lossy UTF-8, a BOM stripped), with its number.
+    fn next(&mut self) -> Result<Option<(u64, String)>> {
+        match self.lines.next_line() {
+            Ok(Some((n, l))) => {
+                let t = String::from_utf8_lossy(l);
+                Ok(Some((n, t.trim_start_matches('\u{feff}').to_string())))
+            }
+            Ok(None) => Ok(None),
+            Err(e) => Err(line_err(self.path, e)),
+        }
+    }
+
+    /// Next line that is neither blank nor a `#` comment.
+    fn next_content(&mut self) -> Result<Option<(u64, String)>> {
+        while let Some((n, t)) = self.next()? {
+            let s = t.trim();
+            if s.is_empty() || s.starts_with('#') {
+                continue;
+            }
+            return Ok(Some((n, t)));
+        }
+        Ok(None)
+    }
+}
+
+impl Layout {
+    /// Read the layout from the first lines; returns it with the first data
+    /// row (to be parsed before any further line).
+    ///
+    /// # Errors
+    /// [`Error::Input`] for an empty file or no data; [`Error::Parse`] for a
+    /// bad header, units row or metadata line; [`Error::Unknown`] /
+    /// [`Error::Argument`] for options that do not fit the file. Errors
+    /// with an obvious remedy carry it ([`Error::Fixable`]).
+    pub fn detect(
+        path: &Path,
+        lines: &mut LineReader,
+        encoding: Encoding,
+        opts: &CsvOptions,
+    ) -> Result<(Layout, FirstRows)> {
+        let mut rd = Lines { path, lines };
+        let mut metadata = Vec::new();
+        let mut last_comment: Option<(u64, String)> = None;
+        let mut forced: Option<Delimiter> = None;
+        let mut saw_line = false;
+        // metadata, comments and the first content line
+        let first = loop {
+            let Some((n, t)) = rd.next()? else {
+                return Err(Error::Input {
+                    path: Some(path.to_path_buf()),
+                    message: if saw_line {
+                        "no header row (only comments or blank lines)".into()
+                    } else {
+                        "file is empty".into()
+                    },
+                });
+            };
+            saw_line = true;
+            let s = t.trim();
+            if s.is_empty() {
+                continue;
+            }
+            if let Some(c) = s.strip_prefix('#') {
+                let c = c.trim();
+                if let Some((k, v)) = c.split_once(':').or_else(|| c.split_once('=')) {
+                    let k = k.trim();
+                    if !k.is_empty() && k.split_whitespace().count() <= 4 {
+                        metadata.push((k.to_string(), v.trim().to_string(), n));
+                    }
+                }
+                last_comment = Some((n, c.to_string()));
+                continue;
+            }
+            // Excel's `sep=;` line
+            if let Some(d) = s.strip_prefix("sep=") {
+                if let Ok(d) = d.parse::<Delimiter>() {
+                    forced = Some(d);
+                    continue;
+                }
+            }
+            break (n, t);
+        };
+        let second = rd.next_content()?;
+
+        let (delimiter, delimiter_origin) = match (opts.delimiter, forced) {
+            (Some(d), _) => (d, Origin::Option),
+            (None, Some(d)) => (d, Origin::Header),
+            (None, None) => (
+                detect_delimiter(first.1.trim(), second.as_ref().map(|s| s.1.as_str())),
+                Origin::Values,
+            ),
+        };
+        let first_cells = cells(&first.1, delimiter);
+        let dc_guess = match delimiter {
+            Delimiter::Byte(b';') => true,
+            Delimiter::Byte(b',') => false,
+            _ => {
+                let probe = if first_cells.iter().all(|c| is_value(c, false)) {
+                    Some(first_cells.clone())
+                } else {
+                    second.as_ref().map(|s| cells(&s.1, delimiter))
+                };
+                probe.is_some_and(|c| {
+                    c.iter().any(|x| x.contains(',')) && !c.iter().any(|x| x.contains('.'))
+                })
+            }
+        };
+        let decimal_comma = dc_guess;
+
+        // header: the first line, a numpy comment header, or none
+        let first_numeric = first_cells.iter().all(|c| is_value(c, decimal_comma));
+        let (header, headers, data_first, after) = if first_numeric {
+            let from_comment = last_comment.as_ref().and_then(|(n, c)| {
+                let h = cells(c, delimiter);
+                (h.len() == first_cells.len() && !h.iter().all(|x| is_value(x, decimal_comma)))
+                    .then_some((*n, h))
+            });
+            match from_comment {
+                Some((n, h)) => (HeaderKind::Comment { line: n }, h, first, second),
+                None => (
+                    HeaderKind::None,
+                    (1..=first_cells.len())
+                        .map(|i| format!("column {i}"))
+                        .collect(),
+                    first,
+                    second,
+                ),
+            }
+        } else {
+            let Some(second) = second else {
+                return Err(Error::Input {
+                    path: Some(path.to_path_buf()),
+                    message: "no data rows after the header".into(),
+                });
+            };
+            (HeaderKind::Row { line: first.0 }, first_cells, second, None)
+        };
+        if headers.iter().all(|h| h.is_empty()) {
+            return Err(Error::Parse {
+                path: path.to_path_buf(),
+                line: first_line(header, &data_first),
+                column: None,
+                message: "empty header row".into(),
+            });
+        }
+        let keys: Vec<(String, Option<String>)> = headers.iter().map(|h| normalise(h)).collect();
+
+        // units row directly under the header
+        let mut units_row: Option<(u64, Vec<String>)> = None;
+        let mut data_first = data_first;
+        let mut after = after;
+        if matches!(header, HeaderKind::Row { .. }) {
+            let c = cells(&data_first.1, delimiter);
+            let all_text = c.iter().all(|x| !is_value(x, decimal_comma));
+            let any_unit = c
+                .iter()
+                .any(|x| matches!(unit_cell(x), UnitCell::Accel(_) | UnitCell::Time(_)));
+            if all_text && any_unit {
+                units_row = Some((data_first.0, c));
+                match rd.next_content()? {
+                    Some(d) => data_first = d,
+                    None => {
+                        return Err(Error::Input {
+                            path: Some(path.to_path_buf()),
+                            message: "no data rows after the header and units row".into(),
+                        })
+                    }
+                }
+            }
+        }
+        // without a header row the second content line is data too
+        let pending_second = after.take();
+
+        let data_cells = cells(&data_first.1, delimiter);
+
+        // metadata values
+        let mut metadata_rate = None;
+        let mut metadata_units: Option<(Units, u64)> = None;
+        let mut metadata_samples = None;
+        for (k, v, n) in &metadata {
+            let key = normalise(k).0;
+            if is_rate_key(&key) {
+                match parse_rate(v) {
+                    Some(r) if r.is_finite() && r > 0.0 => metadata_rate = Some((r, *n)),
+                    _ => {
+                        return Err(Error::Parse {
+                            path: path.to_path_buf(),
+                            line: *n,
+                            column: None,
+                            message: format!("metadata `{k}: {v}` is not a sample rate in Hz"),
+                        })
+                    }
+                }
+            } else if key == "units" || key == "unit" || key == "accelerationunits" {
+                match Units::parse(v) {
+                    Some(u) => metadata_units = Some((u, *n)),
+                    None => {
+                        return Err(Error::Parse {
+                            path: path.to_path_buf(),
+                            line: *n,
+                            column: None,
+                            message: format!(
+                                "metadata `{k}: {v}`: unknown acceleration units (valid: m/s2, g, mm/s2)"
+                            ),
+                        }
+                        .with_fixes(vec![Fix::Units("m/s2"), Fix::Units("g")]))
+                    }
+                }
+            } else if key == "samples" {
+                if let Ok(s) = v.trim().parse::<u64>() {
+                    metadata_samples = Some((s, *n));
+                }
+            }
+        }
+
+        let header_line = match header {
+            HeaderKind::Row { line } | HeaderKind::Comment { line } => line,
+            HeaderKind::None => data_first.0,
+        };
+        let resolve = |spec: &ColumnSpec, what: &str| -> Result<usize> {
+            match &spec.column {
+                ColumnRef::Index(i) => {
+                    if *i <= headers.len() {
+                        Ok(i - 1)
+                    } else {
+                        Err(Error::Argument {
+                            what: format!("{what} column"),
+                            value: i.to_string(),
+                            message: format!("the file has only {} columns", headers.len()),
+                        })
+                    }
+                }
+                ColumnRef::Name(n) => {
+                    let nk = normalise(n).0;
+                    headers
+                        .iter()
+                        .position(|h| h == n)
+                        .or_else(|| keys.iter().position(|(k, _)| *k == nk))
+                        .ok_or_else(|| Error::Unknown {
+                            what: format!("{what} column"),
+                            name: n.clone(),
+                            valid: headers.clone(),
+                        })
+                }
+                ColumnRef::Excluded => Err(Error::Argument {
+                    what: format!("{what} column"),
+                    value: "none".into(),
+                    message: "cannot be excluded here".into(),
+                }),
+            }
+        };
+        let units_row_cell = |idx: usize| -> Option<(&str, u64)> {
+            units_row
+                .as_ref()
+                .and_then(|(n, c)| c.get(idx).map(|s| (s.as_str(), *n)))
+        };
+
+        // time column
+        let time_excluded = opts
+            .time_column
+            .as_ref()
+            .is_some_and(|s| s.column == ColumnRef::Excluded);
+        let time_index = if opts.ignore_time || time_excluded {
+            None
+        } else if let Some(spec) = &opts.time_column {
+            Some(resolve(spec, "time")?)
+        } else {
+            // a named time column; one whose name states the unit first
+            let named: Vec<usize> = (0..keys.len())
+                .filter(|&i| time_name(&keys[i].0).is_some())
+                .collect();
+            named
+                .iter()
+                .copied()
+                .find(|&i| time_name(&keys[i].0) != Some(None) || keys[i].1.is_some())
+                .or_else(|| named.first().copied())
+                .or_else(|| {
+                    // an unnamed first column holding date-times or times of day
+                    data_cells.first().and_then(|c| {
+                        let b = c.as_bytes();
+                        (axis_of_name(&keys[0].0).is_none()
+                            && (parse_datetime(b).is_some() || parse_time_of_day(b).is_some()))
+                        .then_some(0)
+                    })
+                })
+        };
+        let time = match time_index {
+            None => None,
+            Some(index) => {
+                let cell = data_cells.get(index).map(String::as_str).unwrap_or("");
+                let stated = |u: &str| -> Result<TimeUnit> {
+                    TimeUnit::parse(u).ok_or_else(|| Error::Parse {
+                        path: path.to_path_buf(),
+                        line: header_line,
+                        column: Some(index + 1),
+                        message: format!(
+                            "unknown time units `{u}` for column `{}` (valid: s, ms, us, ns)",
+                            headers[index]
+                        ),
+                    })
+                };
+                let (format, origin) = if parse_datetime(cell.as_bytes()).is_some() {
+                    (TimeFormat::DateTime, Origin::Values)
+                } else if parse_time_of_day(cell.as_bytes()).is_some() {
+                    (TimeFormat::TimeOfDay, Origin::Values)
+                } else if let Some(u) = opts.time_units {
+                    (TimeFormat::Numeric(u), Origin::Option)
+                } else if let Some(u) = &keys[index].1 {
+                    (TimeFormat::Numeric(stated(u)?), Origin::Header)
+                } else if let Some((u, line)) = units_row_cell(index).filter(|(u, _)| !u.is_empty())
+                {
+                    match unit_cell(u) {
+                        UnitCell::Time(t) => (TimeFormat::Numeric(t), Origin::UnitsRow { line }),
+                        UnitCell::Empty => (TimeFormat::Numeric(TimeUnit::Seconds), Origin::Default),
+                        _ => {
+                            return Err(Error::Parse {
+                                path: path.to_path_buf(),
+                                line,
+                                column: Some(index + 1),
+                                message: format!(
+                                    "units row: `{u}` is not a time unit for time column `{}` (valid: s, ms, us, ns)",
+                                    headers[index]
+                                ),
+                            })
+                        }
+                    }
+                } else if let Some(Some(u)) = time_name(&keys[index].0) {
+                    (TimeFormat::Numeric(u), Origin::Header)
+                } else {
+                    (TimeFormat::Numeric(TimeUnit::Seconds), Origin::Default)
+                };
+                Some(TimeColumn {
+                    index,
+                    header: headers[index].clone(),
+                    format,
+                    origin,
+                })
+            }
+        };
+
+        // units of one axis column: option > column (header, units row) > metadata > default
+        let unit_for = |idx: usize| -> Result<(Units, Origin)> {
+            let col: Option<(Units, Origin)> = match &keys[idx].1 {
+                Some(u) => Some((
+                    Units::parse(u).ok_or_else(|| Error::Parse {
+                        path: path.to_path_buf(),
+                        line: header_line,
+                        column: Some(idx + 1),
+                        message: format!(
+                            "unknown units `{u}` in header `{}` (valid: m/s2, g, mm/s2)",
+                            headers[idx]
+                        ),
+                    })?,
+                    Origin::Header,
+                )),
+                None => match units_row_cell(idx) {
+                    Some((u, line)) => match unit_cell(u) {
+                        UnitCell::Accel(a) => Some((a, Origin::UnitsRow { line })),
+                        UnitCell::Empty => None,
+                        _ => {
+                            return Err(Error::Parse {
+                                path: path.to_path_buf(),
+                                line,
+                                column: Some(idx + 1),
+                                message: format!(
+                                    "units row: unknown acceleration units `{u}` for column `{}` (valid: m/s2, g, mm/s2)",
+                                    headers[idx]
+                                ),
+                            })
+                        }
+                    },
+                    None => None,
+                },
+            };
+            if let Some(u) = opts.units {
+                return Ok((u, Origin::Option));
+            }
+            match (col, metadata_units) {
+                (Some((c, o)), Some((m, line))) if c != m => Err(Error::Parse {
+                    path: path.to_path_buf(),
+                    line,
+                    column: None,
+                    message: format!(
+                        "metadata says units {} but column `{}` says {} ({}); the file contradicts itself",
+                        m.name(),
+                        headers[idx],
+                        c.name(),
+                        o.describe()
+                    ),
+                }
+                .with_fixes(vec![Fix::Units(c.name()), Fix::Units(m.name())])),
+                (Some(c), _) => Ok(c),
+                (None, Some((m, line))) => Ok((m, Origin::Metadata { line })),
+                (None, None) => Ok((Units::MetersPerS2, Origin::Default)),
+            }
+        };
+        let make_axis = |idx: usize, flip: bool| -> Result<AxisColumn> {
+            let (units, origin) = unit_for(idx)?;
+            let sign = if flip { -1.0 } else { 1.0 };
+            Ok(AxisColumn {
+                index: idx,
+                header: headers[idx].clone(),
+                scale: sign * units.to_m_s2(),
+                units,
+                units_origin: origin,
+                explicit: false,
+            })
+        };
+
+        // axes: named ones as given, the others recognised by name
+        let mut axes: [Option<AxisColumn>; 3] = Default::default();
+        let mut excluded = [false; 3];
+        for (i, spec) in opts.axes.iter().enumerate() {
+            match spec {
+                Some(s) if s.column == ColumnRef::Excluded => excluded[i] = true,
+                Some(s) => {
+                    let idx = resolve(s, ["x", "y", "z"][i])?;
+                    let mut a = make_axis(idx, s.flip)?;
+                    a.explicit = true;
+                    axes[i] = Some(a);
+                }
+                None => {}
+            }
+        }
+        let any_explicit = axes.iter().any(Option::is_some);
+        for (idx, (k, _)) in keys.iter().enumerate() {
+            let Some(a) = axis_of_name(k) else { continue };
+            if axes[a].is_some() || excluded[a] || Some(idx) == time_index {
+                continue;
+            }
+            axes[a] = Some(make_axis(idx, false)?);
+        }
+        let mut assumed_z = false;
+        if axes.iter().all(Option::is_none) {
+            let data_cols: Vec<usize> = (0..headers.len())
+                .filter(|&i| Some(i) != time_index)
+                .collect();
+            if data_cols.len() == 1 && !excluded[2] && !any_explicit {
+                axes[2] = Some(make_axis(data_cols[0], false)?);
+                assumed_z = true;
+            } else {
+                let what = if header == HeaderKind::None {
+                    format!(
+                        "no header row naming the columns ({} columns of numbers)",
+                        headers.len()
+                    )
+                } else {
+                    format!(
+                        "no axis columns recognised in header [{}]; name them x/y/z (or ax, acc_x, ...)",
+                        headers.join(", ")
+                    )
+                };
+                return Err(Error::Input {
+                    path: Some(path.to_path_buf()),
+                    message: what,
+                }
+                .with_fixes(vec![Fix::ChooseAxes]));
+            }
+        }
+        // one column, one role
+        for i in 0..3 {
+            let Some(a) = &axes[i] else { continue };
+            if Some(a.index) == time_index {
+                return Err(Error::Argument {
+                    what: "axis column".into(),
+                    value: headers[a.index].clone(),
+                    message: "is also the time column".into(),
+                });
+            }
+            for j in i + 1..3 {
+                if let Some(b) = &axes[j] {
+                    if a.index == b.index {
+                        let ax = ["x", "y", "z"];
+                        return Err(Error::Argument {
+                            what: "axis columns".into(),
+                            value: headers[a.index].clone(),
+                            message: format!(
+                                "column {} `{}` would feed both {} ({}) and {} ({}); choose another column for one of them or exclude it",
+                                a.index + 1,
+                                headers[a.index],
+                                ax[i],
+                                if a.explicit { "as named" } else { "recognised by name" },
+                                ax[j],
+                                if b.explicit { "as named" } else { "recognised by name" },
+                            ),
+                        }
+                        .with_fixes(vec![Fix::ChooseAxes]));
+                    }
+                }
+            }
+        }
+        if time_index.is_none() && opts.rate.is_none() && metadata_rate.is_none() {
+            return Err(Error::Input {
+                path: Some(path.to_path_buf()),
+                message: "no time column found and no sample rate given".into(),
+            }
+            .with_fixes(vec![Fix::GiveRate]));
+        }
+        if let Some(r) = opts.rate {
+            if !(r.is_finite() && r > 0.0) {
+                return Err(Error::Argument {
+                    what: "sample rate".into(),
+                    value: r.to_string(),
+                    message: "must be a positive number of Hz".into(),
+                });
+            }
+        }
+        let needed_fields = axes
+            .iter()
+            .flatten()
+            .map(|a| a.index)
+            .chain(time_index)
+            .max()
+            .unwrap_or(0)
+            + 1;
+        let layout = Layout {
+            encoding,
+            delimiter,
+            delimiter_origin,
+            decimal_comma,
+            header,
+            headers,
+            units_row: units_row.map(|u| u.0),
+            time,
+            axes,
+            excluded,
+            metadata,
+            metadata_rate,
+            metadata_samples,
+            assumed_z,
+            needed_fields,
+        };
+        let mut pending = vec![(data_first.0, data_first.1.into_bytes())];
+        if let Some((n, t)) = pending_second {
+            pending.push((n, t.into_bytes()));
+        }
+        Ok((layout, pending))
+    }
+}
+
+fn first_line(h: HeaderKind, data: &(u64, String)) -> u64 {
+    match h {
+        HeaderKind::Row { line } | HeaderKind::Comment { line } => line,
+        HeaderKind::None => data.0,
+    }
+}
