@@ -5,7 +5,7 @@ use anyhow::Context;
 use std::path::PathBuf;
 use wbv::analysis::{analyze_source_threaded, AnalysisOptions, Method};
 use wbv::metrics::RunningMethod;
-use wbv::signal::{ColumnSpec, CsvOptions, CsvSource, Source, Units};
+use wbv::signal::{ColumnSpec, CsvOptions, CsvSource, Units};
 use wbv::weighting::Weighting;
 
 /// Flags that say how to read a log (shared by `analyze`, `daily`, `compare`).
@@ -169,34 +169,7 @@ pub fn analyze_path(
     let mut src = open_log(path, read)?;
     let pb = progress_bar(None, &path.display().to_string());
     let mut a = with_progress(&pb, |cb| analyze_source_threaded(&mut src, opts, Some(cb)))?;
-    let info = src.info();
-    for (i, c) in info.axes.iter().enumerate() {
-        if let Some(c) = c {
-            a.input.notes.push(format!(
-                "{} from column {} `{}` ({}{})",
-                ["x", "y", "z"][i],
-                c.index + 1,
-                c.header,
-                c.units.name(),
-                if c.scale < 0.0 { ", sign flipped" } else { "" }
-            ));
-        }
-    }
-    if info.assumed_z {
-        a.input
-            .notes
-            .push("single unnamed data column taken as z (vertical)".into());
-    }
-    match &info.time_column {
-        Some((i, h)) => a
-            .input
-            .notes
-            .push(format!("time from column {} `{h}`", i + 1)),
-        None => a
-            .input
-            .notes
-            .push(format!("no time column; --rate {} Hz", src.sample_rate())),
-    }
+    a.input.notes.extend(src.reading_notes());
     Ok(a)
 }
 

@@ -7,6 +7,7 @@
 
 pub mod csv;
 pub mod lines;
+mod notes;
 
 pub use self::csv::{ColumnRef, ColumnSpec, CsvInfo, CsvOptions, CsvSource, Units};
 

@@ -1,0 +1,492 @@
+//! Python bindings of the `wbv` library (module `wbv._wbv`, wrapped by the
+//! pure-Python package `wbv`). Every function builds the same library
+//! objects as the CLI subcommand of the same name, releases the GIL while
+//! the library computes, and returns the library's result struct through
+//! the one serde path of [`convert::to_py`] (the CLI's JSON keys).
+
+mod convert;
+mod error;
+mod options;
+mod source;
+
+use convert::to_py;
+use error::{option_error, IntoPy, WbvError};
+use numpy::ndarray::ArrayView1;
+use numpy::{PyArray1, PyReadonlyArray1};
+use options::{EvalOpts, Kwargs, ReadOpts};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use serde::Deserialize;
+use source::ViewSource;
+use std::path::{Path, PathBuf};
+use wbv::analysis::{analyze_source, analyze_source_threaded, Analysis};
+use wbv::compare::{compare_source, CompareOptions, DEFAULT_MASSES_KG};
+use wbv::exposure::{CombinationRule, Limits};
+use wbv::fleet::SyntheticFloor;
+use wbv::seat::{Preload, SeatModel};
+use wbv::signal::{CsvSource, Source};
+
+type Axes<'a> = [Option<PyReadonlyArray1<'a, f64>>; 3];
+
+/// Borrowed views of the axis arrays, checked for equal length.
+fn views<'a>(axes: &'a Axes<'_>) -> PyResult<[Option<ArrayView1<'a, f64>>; 3]> {
+    let v = [0, 1, 2].map(|i| axes[i].as_ref().map(|a| a.as_array()));
+    let lens: Vec<usize> = v.iter().flatten().map(|a| a.len()).collect();
+    if lens.is_empty() {
+        return Err(option_error("give at least one axis (x, y or z)"));
+    }
+    if lens.windows(2).any(|w| w[0] != w[1]) {
+        return Err(option_error(format!(
+            "the axes differ in length: {lens:?} samples"
+        )));
+    }
+    Ok(v)
+}
+
+/// Open a log with the reader options and analyse it as `wbv analyze` does
+/// (streaming, reader thread), with the same input notes.
+fn analyze_log(
+    path: &Path,
+    read: &ReadOpts,
+    opts: &wbv::analysis::AnalysisOptions,
+) -> PyResult<Analysis> {
+    let csv = read.csv_options()?;
+    let mut src = CsvSource::open(path, &csv).py_err()?;
+    let mut a = analyze_source_threaded(&mut src, opts, None).py_err()?;
+    a.input.notes.extend(src.reading_notes());
+    Ok(a)
+}
+
+/// ISO 2631-1 evaluation of in-memory axes (each a 1-D float64 array or None).
+#[pyfunction]
+#[pyo3(signature = (x, y, z, fs, **options))]
+fn analyze_arrays<'py>(
+    py: Python<'py>,
+    x: Option<PyReadonlyArray1<'py, f64>>,
+    y: Option<PyReadonlyArray1<'py, f64>>,
+    z: Option<PyReadonlyArray1<'py, f64>>,
+    fs: f64,
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let mut kw = Kwargs::new(py, options)?;
+    let eval: EvalOpts = kw.take()?;
+    kw.finish()?;
+    let opts = eval.options(eval.exposure_s()?)?;
+    let axes = [x, y, z];
+    let v = views(&axes)?;
+    let a = py
+        .detach(move || analyze_source(&mut ViewSource::new(v, fs), &opts, None))
+        .py_err()?;
+    to_py(py, &a)
+}
+
+/// ISO 2631-1 evaluation of a CSV log, as `wbv analyze PATH`.
+#[pyfunction]
+#[pyo3(signature = (path, **options))]
+fn analyze_path<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let mut kw = Kwargs::new(py, options)?;
+    let read: ReadOpts = kw.take()?;
+    let eval: EvalOpts = kw.take()?;
+    kw.finish()?;
+    let opts = eval.options(eval.exposure_s()?)?;
+    let a = py.detach(|| analyze_log(&path, &read, &opts))?;
+    to_py(py, &a)
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(default)]
+struct DailyOpts {
+    rule: CombinationRule,
+}
+
+/// Daily exposure from operations `(path_or_name, analysis_json, duration)`:
+/// `analysis_json` None analyses the path (a CSV log, or the JSON of
+/// `wbv analyze` when it ends in `.json`), as `wbv daily PATH=DURATION`.
+#[pyfunction]
+#[pyo3(signature = (operations, **options))]
+fn daily<'py>(
+    py: Python<'py>,
+    operations: Vec<(String, Option<String>, String)>,
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let mut kw = Kwargs::new(py, options)?;
+    let read: ReadOpts = kw.take()?;
+    let eval: EvalOpts = kw.take()?;
+    let d: DailyOpts = kw.take()?;
+    kw.finish()?;
+    let day = py.detach(|| -> PyResult<_> {
+        let mut ops = Vec::new();
+        for (name, json, dur) in &operations {
+            let duration_s = wbv::exposure::parse_duration(dur).py_err()?;
+            let path = Path::new(name);
+            let text = match json {
+                Some(t) => Some(t.clone()),
+                None if path
+                    .extension()
+                    .is_some_and(|e| e.eq_ignore_ascii_case("json")) =>
+                {
+                    Some(
+                        std::fs::read_to_string(path)
+                            .map_err(|e| error::to_pyerr(wbv::Error::io(path, e)))?,
+                    )
+                }
+                None => None,
+            };
+            let analysis: Analysis = match text {
+                Some(t) => serde_json::from_str(&t).map_err(|e| {
+                    option_error(format!(
+                        "{name}: not the JSON of `wbv analyze --format json`: {e}"
+                    ))
+                })?,
+                None => analyze_log(path, &read, &eval.options(duration_s)?)?,
+            };
+            ops.push(analysis.operation(name, duration_s));
+        }
+        wbv::exposure::daily(&ops, d.rule, Limits::default()).py_err()
+    })?;
+    to_py(py, &day)
+}
+
+/// Resolve seat names or TOML files (as `wbv compare --seats`).
+fn resolve_seat(s: &str) -> wbv::Result<SeatModel> {
+    if s.ends_with(".toml") {
+        SeatModel::from_toml_file(Path::new(s))
+    } else {
+        SeatModel::preset(s)
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(default)]
+struct CompareOpts {
+    seats: Vec<String>,
+    masses: Vec<f64>,
+    fixed_preload: bool,
+}
+
+impl Default for CompareOpts {
+    fn default() -> Self {
+        CompareOpts {
+            seats: ["stock-foam", "qzs", "damped-qzs"]
+                .map(String::from)
+                .to_vec(),
+            masses: DEFAULT_MASSES_KG.to_vec(),
+            fixed_preload: false,
+        }
+    }
+}
+
+/// Synthetic floor input (as `wbv compare --terrain/--profile`).
+#[derive(Debug, Deserialize)]
+#[serde(default)]
+struct SynthOpts {
+    terrain: Option<String>,
+    profile: Option<String>,
+    speed_kmh: Option<f64>,
+    vehicle: Option<PathBuf>,
+    duration: String,
+    sample_rate: f64,
+    seed: u64,
+}
+
+impl Default for SynthOpts {
+    fn default() -> Self {
+        SynthOpts {
+            terrain: None,
+            profile: None,
+            speed_kmh: None,
+            vehicle: None,
+            duration: "600".into(),
+            sample_rate: 500.0,
+            seed: 1,
+        }
+    }
+}
+
+enum Floor<'a> {
+    Arrays([Option<ArrayView1<'a, f64>>; 3], f64),
+    Path(PathBuf),
+    Synthetic,
+}
+
+fn compare_any<'py>(
+    py: Python<'py>,
+    floor: Floor<'_>,
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let mut kw = Kwargs::new(py, options)?;
+    let c: CompareOpts = kw.take()?;
+    let eval: EvalOpts = kw.take()?;
+    let read: Option<ReadOpts> = match floor {
+        Floor::Path(_) => Some(kw.take()?),
+        _ => None,
+    };
+    let synth: Option<SynthOpts> = match floor {
+        Floor::Synthetic => Some(kw.take()?),
+        _ => None,
+    };
+    kw.finish()?;
+    let analysis = eval.options(eval.exposure_s()?)?;
+    let cmp = py.detach(move || -> PyResult<_> {
+        let opts = CompareOptions {
+            seats: c
+                .seats
+                .iter()
+                .map(|s| resolve_seat(s.trim()))
+                .collect::<wbv::Result<_>>()
+                .py_err()?,
+            masses: c.masses,
+            preload: if c.fixed_preload {
+                Preload::Fixed
+            } else {
+                Preload::Tuned
+            },
+            analysis,
+        };
+        let mut src: Box<dyn Source + Send + '_> = match floor {
+            Floor::Arrays(v, fs) => Box::new(ViewSource::new(v, fs)),
+            Floor::Path(p) => {
+                Box::new(CsvSource::open(&p, &read.unwrap_or_default().csv_options()?).py_err()?)
+            }
+            Floor::Synthetic => {
+                let s = synth.unwrap_or_default();
+                let floor = match (&s.terrain, &s.profile) {
+                    (Some(name), _) => SyntheticFloor::Terrain {
+                        name,
+                        speed_kmh: s.speed_kmh,
+                        vehicle: s.vehicle.as_deref(),
+                    },
+                    (None, Some(class)) => SyntheticFloor::Profile(class),
+                    (None, None) => {
+                        return Err(option_error(
+                            "give a floor input: an array, a log path, terrain= or profile=",
+                        ))
+                    }
+                };
+                let duration = wbv::exposure::parse_duration(&s.duration).py_err()?;
+                floor.source(duration, s.sample_rate, s.seed).py_err()?
+            }
+        };
+        compare_source(src.as_mut(), &opts, None).py_err()
+    })?;
+    to_py(py, &cmp)
+}
+
+/// Retrofit comparison on in-memory floor axes.
+#[pyfunction]
+#[pyo3(signature = (x, y, z, fs, **options))]
+fn compare_arrays<'py>(
+    py: Python<'py>,
+    x: Option<PyReadonlyArray1<'py, f64>>,
+    y: Option<PyReadonlyArray1<'py, f64>>,
+    z: Option<PyReadonlyArray1<'py, f64>>,
+    fs: f64,
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let axes = [x, y, z];
+    compare_any(py, Floor::Arrays(views(&axes)?, fs), options)
+}
+
+/// Retrofit comparison on a floor log (CSV).
+#[pyfunction]
+#[pyo3(signature = (path, **options))]
+fn compare_path<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    compare_any(py, Floor::Path(path), options)
+}
+
+/// Retrofit comparison on a synthetic floor (terrain= or profile=).
+#[pyfunction]
+#[pyo3(signature = (**options))]
+fn compare_synthetic<'py>(
+    py: Python<'py>,
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    compare_any(py, Floor::Synthetic, options)
+}
+
+/// Seat-top vertical acceleration for a cab-floor vertical acceleration.
+#[pyfunction]
+#[pyo3(signature = (floor_z, fs, seat, mass_kg, preload = "tuned"))]
+fn seat_response<'py>(
+    py: Python<'py>,
+    floor_z: PyReadonlyArray1<'py, f64>,
+    fs: f64,
+    seat: &str,
+    mass_kg: f64,
+    preload: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let preload = match preload {
+        "tuned" => Preload::Tuned,
+        "fixed" => Preload::Fixed,
+        other => {
+            return Err(option_error(format!(
+                "unknown preload `{other}` (valid: tuned, fixed)"
+            )))
+        }
+    };
+    let input = floor_z.as_array();
+    let (out, sim) = py
+        .detach(move || -> wbv::Result<_> {
+            let model = resolve_seat(seat)?;
+            let mut sim = wbv::sim::SeatSim::new(&model, mass_kg, preload, fs)?;
+            let owned;
+            let floor = match input.as_slice() {
+                Some(s) => s,
+                None => {
+                    owned = input.to_vec();
+                    &owned
+                }
+            };
+            let mut out = vec![0.0; floor.len()];
+            sim.process_block(floor, &mut out)?;
+            Ok((out, sim))
+        })
+        .py_err()?;
+    let d = PyDict::new(py);
+    d.set_item("z", PyArray1::from_vec(py, out))?;
+    d.set_item("substeps", sim.substeps())?;
+    d.set_item("stats", to_py(py, &sim.stats())?)?;
+    Ok(d.into_any())
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(default)]
+struct TerrainOpts {
+    class: Option<String>,
+    preset: Option<String>,
+    gd_n0: Option<f64>,
+    waviness: f64,
+    speed_kmh: Option<f64>,
+    n_min: Option<f64>,
+    n_max: Option<f64>,
+    duration: f64,
+    rate: f64,
+    seed: u64,
+    vehicle: Option<String>,
+}
+
+impl Default for TerrainOpts {
+    fn default() -> Self {
+        TerrainOpts {
+            class: None,
+            preset: None,
+            gd_n0: None,
+            waviness: 2.0,
+            speed_kmh: None,
+            n_min: None,
+            n_max: None,
+            duration: 600.0,
+            rate: 500.0,
+            seed: 1,
+            vehicle: None,
+        }
+    }
+}
+
+/// Cab-floor acceleration from ISO 8608 terrain and a vehicle (`wbv terrain`).
+#[pyfunction]
+#[pyo3(signature = (**options))]
+fn terrain<'py>(
+    py: Python<'py>,
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    use wbv::terrain::{CabSource, TerrainSpec, Vehicle};
+    let mut kw = Kwargs::new(py, options)?;
+    let t: TerrainOpts = kw.take()?;
+    kw.finish()?;
+    let (channels, meta, rate) = py.detach(move || -> PyResult<_> {
+        let mut spec = match (&t.preset, t.gd_n0, &t.class) {
+            (Some(p), _, _) => {
+                let s = TerrainSpec::preset(p).py_err()?;
+                match t.speed_kmh {
+                    Some(v) => s.with_speed(v).py_err()?,
+                    None => s,
+                }
+            }
+            (None, Some(g), _) => {
+                TerrainSpec::custom(g, t.waviness, t.speed_kmh.unwrap_or(10.0)).py_err()?
+            }
+            (None, None, Some(c)) => {
+                TerrainSpec::from_class(c, t.speed_kmh.unwrap_or(10.0)).py_err()?
+            }
+            (None, None, None) => {
+                return Err(option_error("give one of class=, preset= or gd_n0="))
+            }
+        };
+        if let Some(n) = t.n_min {
+            spec.n_min = n;
+        }
+        if let Some(n) = t.n_max {
+            spec.n_max = Some(n);
+        }
+        spec.validate("options").py_err()?;
+        let vehicle = match &t.vehicle {
+            Some(v) => Vehicle::named(v).py_err()?,
+            None => Vehicle::default_tractor(),
+        };
+        let mut src =
+            CabSource::new(&spec, &vehicle, t.duration, t.rate, t.seed, false).py_err()?;
+        let mut meta = src.metadata();
+        meta.push(("duration_s".into(), t.duration.to_string()));
+        let mut channels: [Vec<f64>; 3] = Default::default();
+        let mut block = wbv::signal::Block::new(src.axes());
+        while src.next_block(&mut block).py_err()? {
+            for (c, b) in channels.iter_mut().zip(&block.channels) {
+                c.extend_from_slice(b);
+            }
+        }
+        Ok((channels, meta, src.sample_rate()))
+    })?;
+    let n = channels.iter().map(Vec::len).max().unwrap_or(0);
+    let d = PyDict::new(py);
+    let time: Vec<f64> = (0..n).map(|i| i as f64 / rate).collect();
+    d.set_item("time", PyArray1::from_vec(py, time))?;
+    for (name, mut c) in ["x", "y", "z"].into_iter().zip(channels) {
+        if c.is_empty() {
+            c = vec![0.0; n];
+        }
+        d.set_item(name, PyArray1::from_vec(py, c))?;
+    }
+    let m = PyDict::new(py);
+    for (k, v) in meta {
+        m.set_item(k, v)?;
+    }
+    d.set_item("metadata", m)?;
+    Ok(d.into_any())
+}
+
+/// The list of seat presets.
+#[pyfunction]
+fn seat_presets() -> Vec<&'static str> {
+    SeatModel::preset_names().to_vec()
+}
+
+/// The wbv library version this module was built from.
+#[pyfunction]
+fn version() -> &'static str {
+    env!("CARGO_PKG_VERSION")
+}
+
+#[pymodule]
+fn _wbv(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("WbvError", m.py().get_type::<WbvError>())?;
+    m.add_function(wrap_pyfunction!(analyze_arrays, m)?)?;
+    m.add_function(wrap_pyfunction!(analyze_path, m)?)?;
+    m.add_function(wrap_pyfunction!(daily, m)?)?;
+    m.add_function(wrap_pyfunction!(compare_arrays, m)?)?;
+    m.add_function(wrap_pyfunction!(compare_path, m)?)?;
+    m.add_function(wrap_pyfunction!(compare_synthetic, m)?)?;
+    m.add_function(wrap_pyfunction!(seat_response, m)?)?;
+    m.add_function(wrap_pyfunction!(terrain, m)?)?;
+    m.add_function(wrap_pyfunction!(seat_presets, m)?)?;
+    m.add_function(wrap_pyfunction!(version, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,195 @@
+//! Keyword options of the Python functions, deserialised from the kwargs
+//! dict with serde (pythonize), with the CLI's flag names (`--no-time` is
+//! `no_time`) and meanings. An option no function knows is an error, never
+//! silently ignored.
+
+use crate::error::{option_error, IntoPy};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use wbv::analysis::{AnalysisOptions, Method};
+use wbv::metrics::RunningMethod;
+use wbv::signal::{Axis, ColumnSpec, CsvOptions, Units};
+use wbv::weighting::Weighting;
+
+/// How to read a log (`wbv analyze` reader flags).
+#[derive(Debug, Default, Deserialize)]
+#[serde(default)]
+pub struct ReadOpts {
+    /// `--rate`: sample rate, Hz.
+    pub rate: Option<f64>,
+    pub x: Option<String>,
+    pub y: Option<String>,
+    pub z: Option<String>,
+    pub time: Option<String>,
+    pub no_time: bool,
+    pub units: Option<String>,
+    pub resample: bool,
+}
+
+impl ReadOpts {
+    pub fn csv_options(&self) -> PyResult<CsvOptions> {
+        let col = |c: &Option<String>| -> PyResult<Option<ColumnSpec>> {
+            c.as_deref()
+                .map(|s| s.parse::<ColumnSpec>())
+                .transpose()
+                .py_err()
+        };
+        Ok(CsvOptions {
+            rate: self.rate,
+            axes: [col(&self.x)?, col(&self.y)?, col(&self.z)?],
+            units: self
+                .units
+                .as_deref()
+                .map(|u| u.parse::<Units>())
+                .transpose()
+                .py_err()?,
+            time_column: col(&self.time)?,
+            ignore_time: self.no_time,
+            resample: self.resample,
+            block_len: None,
+        })
+    }
+}
+
+/// Evaluation options (`wbv analyze` evaluation flags).
+#[derive(Debug, Deserialize)]
+#[serde(default)]
+pub struct EvalOpts {
+    /// Weighting per axis, e.g. `{"z": "wk"}`.
+    pub weighting: BTreeMap<String, String>,
+    /// Multiplying factor k per axis, e.g. `{"x": 1.0}`.
+    pub k: BTreeMap<String, f64>,
+    pub method: Method,
+    pub tau: f64,
+    pub running: RunningMethod,
+    /// Daily exposure duration (`8h`, `2.5h`, `150min`, ...).
+    pub exposure_time: String,
+    pub spectrum: bool,
+    pub history: bool,
+}
+
+impl Default for EvalOpts {
+    fn default() -> Self {
+        EvalOpts {
+            weighting: BTreeMap::new(),
+            k: BTreeMap::new(),
+            method: Method::Iir,
+            tau: wbv::metrics::DEFAULT_TAU_S,
+            running: RunningMethod::Linear,
+            exposure_time: "8h".into(),
+            spectrum: false,
+            history: false,
+        }
+    }
+}
+
+impl EvalOpts {
+    /// Library options with the exposure duration `exposure_s`.
+    pub fn options(&self, exposure_s: f64) -> PyResult<AnalysisOptions> {
+        let mut o = AnalysisOptions {
+            method: self.method,
+            tau_s: self.tau,
+            running: self.running,
+            exposure_s,
+            spectrum: self.spectrum,
+            history: self.history,
+            ..Default::default()
+        };
+        for (a, w) in &self.weighting {
+            o.weightings[a.parse::<Axis>().py_err()?.index()] = w.parse::<Weighting>().py_err()?;
+        }
+        for (a, &k) in &self.k {
+            if !(k.is_finite() && k > 0.0) {
+                return Err(option_error(format!(
+                    "k: `{k}` for axis {a} is not a positive number"
+                )));
+            }
+            o.k[a.parse::<Axis>().py_err()?.index()] = k;
+        }
+        Ok(o)
+    }
+
+    /// `exposure_time` in seconds.
+    pub fn exposure_s(&self) -> PyResult<f64> {
+        wbv::exposure::parse_duration(&self.exposure_time).py_err()
+    }
+}
+
+/// The keyword options of one call: each part takes its keys
+/// ([`Kwargs::take`]); [`Kwargs::finish`] refuses any key left over.
+/// A key given as `None` means "the default".
+pub struct Kwargs<'py> {
+    dict: Bound<'py, PyDict>,
+    valid: Vec<&'static str>,
+}
+
+impl<'py> Kwargs<'py> {
+    pub fn new(py: Python<'py>, kwargs: Option<&Bound<'py, PyDict>>) -> PyResult<Self> {
+        Ok(Kwargs {
+            dict: match kwargs {
+                Some(d) => d.copy()?,
+                None => PyDict::new(py),
+            },
+            valid: Vec::new(),
+        })
+    }
+
+    /// Deserialise the keys that `T` has as fields (serde defaults for the rest).
+    pub fn take<T: for<'de> Deserialize<'de>>(&mut self) -> PyResult<T> {
+        let keys = fields_of::<T>();
+        let sub = PyDict::new(self.dict.py());
+        for &k in keys {
+            if let Some(v) = self.dict.get_item(k)? {
+                if !v.is_none() {
+                    sub.set_item(k, v)?;
+                }
+                self.dict.del_item(k)?;
+            }
+        }
+        self.valid.extend_from_slice(keys);
+        pythonize::depythonize(sub.as_any()).map_err(|e| option_error(format!("option {e}")))
+    }
+
+    /// Error on any option no part took.
+    pub fn finish(self) -> PyResult<()> {
+        match self.dict.keys().iter().next() {
+            None => Ok(()),
+            Some(k) => Err(option_error(format!(
+                "unknown option `{k}` (valid: {})",
+                self.valid.join(", ")
+            ))),
+        }
+    }
+}
+
+/// The field names of a struct, as its serde `Deserialize` impl declares
+/// them (so an option list is never written twice).
+fn fields_of<T: for<'de> Deserialize<'de>>() -> &'static [&'static str] {
+    use serde::de::{self, Visitor};
+    struct Probe(&'static [&'static str]);
+    impl<'de> de::Deserializer<'de> for &mut Probe {
+        type Error = de::value::Error;
+        fn deserialize_any<V: Visitor<'de>>(self, _v: V) -> Result<V::Value, Self::Error> {
+            Err(de::Error::custom("not a struct"))
+        }
+        fn deserialize_struct<V: Visitor<'de>>(
+            self,
+            _name: &'static str,
+            fields: &'static [&'static str],
+            _v: V,
+        ) -> Result<V::Value, Self::Error> {
+            self.0 = fields;
+            Err(de::Error::custom("probe"))
+        }
+        serde::forward_to_deserialize_any! {
+            bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string
+            bytes byte_buf option unit unit_struct newtype_struct seq tuple
+            tuple_struct map enum identifier ignored_any
+        }
+    }
+    let mut p = Probe(&[]);
+    let _ = T::deserialize(&mut p);
+    p.0
+}

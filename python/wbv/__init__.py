@@ -1,0 +1,317 @@
+"""wbv: whole-body vibration exposure assessment (ISO 2631-1, Directive 2002/44/EC)
+with seat models featuring stick-slip friction, from Python.
+
+The functions mirror the `wbv` command-line subcommands and run the same Rust
+library code: every result is a plain ``dict`` with exactly the keys of the
+CLI's ``--format json`` output (one serialisation path), except that time
+series (``running_rms_1s``, the arrays of :func:`terrain` and
+:func:`seat_response`) are 1-D ``numpy.ndarray`` of float64. The GIL is
+released while the library computes, so threads run analyses in parallel.
+
+Errors in inputs or options raise :class:`WbvError` (a ``ValueError``) with the
+CLI's message (``file:line:column: problem``) and the attributes ``kind``,
+``path``, ``line`` and ``column``.
+
+Example::
+
+    >>> import numpy as np, wbv
+    >>> fs = 500.0
+    >>> t = np.arange(int(60 * fs)) / fs
+    >>> r = wbv.analyze({"z": np.sin(2 * np.pi * 4.0 * t)}, fs)
+    >>> round(r["axes"]["z"]["aw"], 3)  # about |Wk(4 Hz)| / sqrt(2)
+    0.683
+    >>> r["exposure"]["status"]
+    'eav_to_elv'
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import json as _json
+import os as _os
+from typing import Any, Iterable, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as _np
+
+from . import _wbv
+from ._wbv import WbvError
+
+__all__ = [
+    "WbvError",
+    "analyze",
+    "daily",
+    "compare",
+    "seat_response",
+    "terrain",
+    "seat_presets",
+    "__version__",
+]
+
+__version__ = _wbv.version()
+
+# Errors raised before the library is called have no place in a file.
+for _attr in ("kind", "path", "line", "column"):
+    setattr(WbvError, _attr, None)
+
+_AXES = ("x", "y", "z")
+
+
+def _duration(v: Any) -> Any:
+    """A duration option: a string with a unit ("8h", "150min", "90s") or a
+    ``datetime.timedelta``. A bare number is refused (hours or seconds?)."""
+    if isinstance(v, _dt.timedelta):
+        return f"{v.total_seconds()!r}s"
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        raise WbvError(
+            f"duration {v!r}: give a unit, e.g. '{v}h' or '{v}s', or a datetime.timedelta"
+        )
+    return v
+
+
+def _column(v: Any) -> Any:
+    """A column option: header name, 1-based index, leading '-' flips sign."""
+    if isinstance(v, bool) or v is None:
+        return v
+    if isinstance(v, int):
+        return str(v)
+    return v
+
+
+def _options(options: Mapping[str, Any]) -> dict:
+    out = dict(options)
+    if "fs" in out:  # the CLI's --rate: fs= reads better in Python
+        out["rate"] = out.pop("fs")
+    if out.get("exposure_time") is not None:
+        out["exposure_time"] = _duration(out["exposure_time"])
+    for key in ("x", "y", "z", "time"):
+        if key in out:
+            out[key] = _column(out[key])
+    for key in ("weighting", "k"):
+        if isinstance(out.get(key), str):  # "z=wk,x=wd" as on the command line
+            out[key] = dict(p.split("=", 1) for p in out[key].split(",") if p.strip())
+            if key == "k":
+                out[key] = {a: float(v) for a, v in out[key].items()}
+    if isinstance(out.get("seats"), str):
+        out["seats"] = [s for s in out["seats"].split(",") if s.strip()]
+    if isinstance(out.get("masses"), (int, float)):
+        out["masses"] = [out["masses"]]
+    if "masses" in out and out["masses"] is not None:
+        out["masses"] = [float(m) for m in out["masses"]]
+    if "vehicle" in out and isinstance(out["vehicle"], _os.PathLike):
+        out["vehicle"] = _os.fspath(out["vehicle"])
+    return out
+
+
+def _axes(data: Any, fs: Optional[float]) -> Tuple[list, float]:
+    """Split array input into per-axis 1-D float64 views (no copy when the
+    input already is float64: an n x 3 array's columns are strided views)."""
+    if fs is None:
+        raise WbvError("fs (sample rate, Hz) is required for array input")
+    if isinstance(data, Mapping):
+        unknown = set(data) - set(_AXES)
+        if unknown:
+            raise WbvError(f"unknown axis keys {sorted(unknown)} (valid: x, y, z)")
+        cols = [data.get(a) for a in _AXES]
+        cols = [None if c is None else _np.asarray(c, dtype=_np.float64) for c in cols]
+    else:
+        arr = _np.asarray(data, dtype=_np.float64)
+        if arr.ndim == 1:
+            cols = [None, None, arr]
+        elif arr.ndim == 2 and arr.shape[1] == 3:
+            cols = [arr[:, 0], arr[:, 1], arr[:, 2]]
+        else:
+            raise WbvError(
+                f"array of shape {arr.shape}: expected n x 3 (columns x, y, z), "
+                "a 1-D z array, or a dict of axes"
+            )
+    for a, c in zip(_AXES, cols):
+        if c is not None and c.ndim != 1:
+            raise WbvError(f"axis {a}: expected a 1-D array, got shape {c.shape}")
+    return cols, float(fs)
+
+
+def _is_path(data: Any) -> bool:
+    return isinstance(data, (str, bytes, _os.PathLike))
+
+
+def analyze(data: Any, fs: Optional[float] = None, **options: Any) -> dict:
+    """ISO 2631-1 evaluation of one record: a_w, VDV, MTVV, crest factor per
+    axis, vector sums, daily A(8) and VDV against the 2002/44/EC EAV/ELV.
+    Same as ``wbv analyze ... --format json``.
+
+    ``data`` is a CSV log path (read with the CLI's reader; ``fs`` is then
+    ``--rate``), an ``n x 3`` array (columns x, y, z, m/s^2), a 1-D array (z),
+    or a dict of axes ``{"x": ..., "z": ...}``. Array input is not copied.
+
+    Options (the CLI's flags, ``-`` as ``_``): reader (path input only):
+    ``x``, ``y``, ``z``, ``time`` (header name or 1-based index; a leading
+    ``-`` flips the sign), ``no_time``, ``units`` (``"m/s2"``, ``"g"``,
+    ``"mm/s2"``), ``resample``; evaluation: ``weighting`` (``{"z": "wk"}`` or
+    ``"z=wk,x=wd"``), ``k`` (``{"x": 1.0}``), ``method`` (``"iir"``,
+    ``"fft"``), ``tau`` (s), ``running`` (``"linear"``, ``"exponential"``),
+    ``exposure_time`` (``"8h"``, ``"150min"`` or a ``timedelta``),
+    ``spectrum`` (1/3-octave bands), ``history`` (``running_rms_1s`` as a
+    numpy array per axis).
+
+    Example::
+
+        >>> r = wbv.analyze("profiles/logs/tractor-field.csv", exposure_time="5.5h")
+        >>> r["exposure"]["a8"], r["dominant_axis"]
+        >>> r = wbv.analyze(acc_nx3, fs=1000.0, history=True)
+        >>> r["axes"]["z"]["running_rms_1s"]   # numpy array, one value per second
+    """
+    opts = _options(options)
+    if _is_path(data):
+        if fs is not None:
+            opts["rate"] = fs
+        return _wbv.analyze_path(_os.fsdecode(data), **opts)
+    (x, y, z), rate = _axes(data, fs)
+    return _wbv.analyze_arrays(x, y, z, rate, **opts)
+
+
+def _plain(v: Any) -> Any:
+    """A result dict with numpy arrays turned back into lists (JSON-ready)."""
+    if isinstance(v, Mapping):
+        return {k: _plain(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_plain(x) for x in v]
+    if isinstance(v, _np.ndarray):
+        return v.tolist()
+    if isinstance(v, _np.generic):
+        return v.item()
+    return v
+
+
+Operation = Tuple[Union[str, "_os.PathLike[str]", Mapping[str, Any]], Any]
+
+
+def daily(operations: Iterable[Operation], **options: Any) -> dict:
+    """Combine the operations of one working day into daily A(8) and VDV
+    (2002/44/EC Annex A/B), as ``wbv daily PATH=DURATION ... --format json``.
+
+    Each operation is ``(source, duration)``: ``source`` a CSV log path
+    (analysed with the options below), the path of a saved
+    ``wbv analyze --format json`` result, or a result dict returned by
+    :func:`analyze`; ``duration`` how long the operation lasts in the day
+    (``"5h"``, ``"150min"`` or a ``timedelta``). A result dict may also be
+    given as ``(name, result_dict, duration)`` to name the operation.
+
+    Options: ``rule`` (``"per-axis"``, the default, or
+    ``"dominant-per-operation"``) plus the reader and evaluation options of
+    :func:`analyze` (used for CSV paths).
+
+    Example::
+
+        >>> field = wbv.analyze("field.csv")
+        >>> day = wbv.daily([(field, "5h"), ("road.csv", "2.5h")])
+        >>> day["exposure"]["a8"], [o["share_a8"] for o in day["operations"]]
+    """
+    ops = []
+    for op in operations:
+        if len(op) == 3:
+            name, src, dur = op
+        else:
+            (src, dur), name = op, None
+        dur = _duration(dur)
+        if isinstance(src, Mapping):
+            if name is None:
+                name = src.get("input", {}).get("path", "analysis")
+            ops.append((str(name), _json.dumps(_plain(src)), dur))
+        elif _is_path(src):
+            ops.append((_os.fsdecode(src), None, dur))
+        else:
+            raise WbvError(
+                f"operation source {type(src).__name__}: expected a path or a result dict of wbv.analyze"
+            )
+    return _wbv.daily(ops, **_options(options))
+
+
+def compare(data: Any = None, fs: Optional[float] = None, **options: Any) -> dict:
+    """Retrofit comparison: every seat option x operator mass on one cab-floor
+    record, as ``wbv compare ... --format json``.
+
+    ``data`` is the floor: a CSV log path, an ``n x 3`` / 1-D z array or a dict
+    of axes (as :func:`analyze`), or None with ``terrain=`` (ISO 8608 class
+    letter or preset name) or ``profile=`` (ISO 5007 AG1-AG3, ISO 7096
+    EM1-EM9) for a synthetic floor (with ``speed_kmh``, ``vehicle``,
+    ``duration`` such as ``"10min"``, ``sample_rate``, ``seed``).
+
+    Options: ``seats`` (preset names and/or seat TOML paths, list or
+    ``"a,b"``; default stock-foam, qzs, damped-qzs), ``masses`` (kg),
+    ``fixed_preload``, plus the evaluation options of :func:`analyze` (and
+    the reader options for a path).
+
+    Example::
+
+        >>> c = wbv.compare(terrain="ploughed-field", duration="2min", masses=[60, 100])
+        >>> [(r["seat"], r["mass_kg"], r["a8"]) for r in c["results"]]
+    """
+    opts = _options(options)
+    if "duration" in opts and opts["duration"] is not None:
+        opts["duration"] = _duration(opts["duration"])
+    if data is None:
+        return _wbv.compare_synthetic(**opts)
+    if _is_path(data):
+        if fs is not None:
+            opts["rate"] = fs
+        return _wbv.compare_path(_os.fsdecode(data), **opts)
+    (x, y, z), rate = _axes(data, fs)
+    return _wbv.compare_arrays(x, y, z, rate, **opts)
+
+
+def seat_response(
+    floor_z: Any, fs: float, seat: str, mass_kg: float, preload: str = "tuned"
+) -> dict:
+    """Seat-top (operator) vertical acceleration for a cab-floor vertical
+    acceleration, from the seat model's time-domain simulation with
+    stick-slip friction (the model ``wbv compare`` runs).
+
+    ``floor_z``: 1-D array, m/s^2, gravity removed (the model starts at rest
+    in its static equilibrium). ``seat``: a preset name (see
+    :func:`seat_presets`) or a seat TOML path. ``preload``: ``"tuned"`` for
+    each mass (default) or ``"fixed"`` at the 81.9 kg setting.
+
+    Returns ``{"z": ndarray, "substeps": int, "stats": {...}}`` where stats has
+    the simulation statistics (``impacts``, ``stuck_time_s``, ...).
+
+    Example::
+
+        >>> t = np.arange(5000) / 500.0
+        >>> r = wbv.seat_response(np.sin(2 * np.pi * 2.0 * t), 500.0, "qzs", 80.0)
+        >>> r["z"].shape, r["stats"]["impacts"]
+    """
+    z = _np.asarray(floor_z, dtype=_np.float64)
+    if z.ndim != 1:
+        raise WbvError(f"floor_z: expected a 1-D array, got shape {z.shape}")
+    return _wbv.seat_response(z, float(fs), _os.fspath(seat), float(mass_kg), preload)
+
+
+def terrain(**options: Any) -> dict:
+    """Cab-floor acceleration from ISO 8608 terrain through a vehicle model,
+    as ``wbv terrain`` (which writes the same samples to a CSV).
+
+    Options: ``class`` is a Python keyword, so the road class is
+    ``road_class="C"`` (or ``**{"class": "C"}``); ``preset`` (e.g.
+    ``"ploughed-field"``), or ``gd_n0`` (m^3) with ``waviness``;
+    ``speed_kmh``, ``n_min``, ``n_max`` (cycles/m), ``duration`` (s),
+    ``rate`` (Hz), ``seed``, ``vehicle`` (``"medium-tractor"``,
+    ``"large-tractor"`` or a TOML path).
+
+    Returns ``{"time", "x", "y", "z"}`` as numpy arrays (s, m/s^2) and
+    ``metadata`` (the CSV's ``# key: value`` lines as a dict).
+
+    Example::
+
+        >>> cab = wbv.terrain(road_class="C", speed_kmh=12, duration=60, rate=500, seed=1)
+        >>> wbv.analyze({a: cab[a] for a in "xyz"}, fs=500)["exposure"]["a8"]
+    """
+    if "road_class" in options:
+        options["class"] = options.pop("road_class")
+    if isinstance(options.get("vehicle"), _os.PathLike):
+        options["vehicle"] = _os.fspath(options["vehicle"])
+    return _wbv.terrain(**options)
+
+
+def seat_presets() -> Sequence[str]:
+    """Names of the built-in seat models."""
+    return list(_wbv.seat_presets())
