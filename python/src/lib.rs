@@ -59,7 +59,7 @@ fn analyze_log(
 
 /// ISO 2631-1 evaluation of in-memory axes (each a 1-D float64 array or None).
 #[pyfunction]
-#[pyo3(signature = (x, y, z, fs, **options))]
+#[pyo3(signature = (x, y, z, fs, /, **options))]
 fn analyze_arrays<'py>(
     py: Python<'py>,
     x: Option<PyReadonlyArray1<'py, f64>>,
@@ -82,7 +82,7 @@ fn analyze_arrays<'py>(
 
 /// ISO 2631-1 evaluation of a CSV log, as `wbv analyze PATH`.
 #[pyfunction]
-#[pyo3(signature = (path, **options))]
+#[pyo3(signature = (path, /, **options))]
 fn analyze_path<'py>(
     py: Python<'py>,
     path: PathBuf,
@@ -107,7 +107,7 @@ struct DailyOpts {
 /// `analysis_json` None analyses the path (a CSV log, or the JSON of
 /// `wbv analyze` when it ends in `.json`), as `wbv daily PATH=DURATION`.
 #[pyfunction]
-#[pyo3(signature = (operations, **options))]
+#[pyo3(signature = (operations, /, **options))]
 fn daily<'py>(
     py: Python<'py>,
     operations: Vec<(String, Option<String>, String)>,
@@ -278,7 +278,7 @@ fn compare_any<'py>(
 
 /// Retrofit comparison on in-memory floor axes.
 #[pyfunction]
-#[pyo3(signature = (x, y, z, fs, **options))]
+#[pyo3(signature = (x, y, z, fs, /, **options))]
 fn compare_arrays<'py>(
     py: Python<'py>,
     x: Option<PyReadonlyArray1<'py, f64>>,
@@ -293,7 +293,7 @@ fn compare_arrays<'py>(
 
 /// Retrofit comparison on a floor log (CSV).
 #[pyfunction]
-#[pyo3(signature = (path, **options))]
+#[pyo3(signature = (path, /, **options))]
 fn compare_path<'py>(
     py: Python<'py>,
     path: PathBuf,
