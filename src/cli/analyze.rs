@@ -226,7 +226,7 @@ pub fn analyze_path(
     let pb = progress_bar(None, &path.display().to_string());
     let mut a = with_progress(&pb, |cb| analyze_source_threaded(&mut src, opts, Some(cb)))
         .map_err(cli_error)?;
-    a.input.notes.extend(src.notes());
+    a.input.notes.extend(src.reading_notes());
     Ok(a)
 }
 

@@ -32,8 +32,10 @@
 //! case the record is linearly interpolated onto a uniform grid and every
 //! gap filled is reported ([`GapSummary`]).
 
-use super::encoding::{self, Encoding};
-use super::layout::{line_err, split, Delimiter, HeaderKind, Layout, Origin, TimeColumn};
+use super::encoding;
+#[cfg(test)]
+use super::layout::HeaderKind;
+use super::layout::{line_err, split, Delimiter, Layout, Origin, TimeColumn};
 use super::lines::{parse_f64, LineReader};
 use super::plausible::{gravity_check, GravityStats};
 use super::time::{parse_datetime, parse_time_of_day, TimeFormat, TimeUnit};
@@ -351,13 +353,17 @@ impl CsvSource {
                 message: "must be a positive number of m/s^2".into(),
             });
         }
+        let given_rate = opts
+            .rate
+            .or(layout.metadata_rate.map(|m| m.0))
+            .unwrap_or(0.0);
         let mut src = CsvSource {
             path: path.to_path_buf(),
             lines,
             fields: Vec::with_capacity(layout.headers.len()),
             layout,
+            fs: given_rate,
             pending: pending.into(),
-            fs: 0.0,
             rate_origin: Origin::Default,
             step: 0.0,
             t0: 0.0,
@@ -411,111 +417,24 @@ impl CsvSource {
         &self.gaps
     }
 
-    /// How the log was read, one note per setting with where it came from
-    /// (complete once the record has been read).
-    pub fn notes(&self) -> Vec<String> {
-        let l = &self.layout;
-        let mut n = Vec::new();
-        if l.encoding != Encoding::Utf8 {
-            n.push(format!("text decoded from {}", l.encoding.name()));
-        }
-        n.push(format!(
-            "columns separated by {}{}{}",
-            l.delimiter.name(),
-            if l.decimal_comma {
-                ", decimal comma accepted"
-            } else {
-                ""
-            },
-            match l.delimiter_origin {
-                Origin::Option => " (as given)",
-                Origin::Header => " (sep= line)",
-                _ => "",
-            }
-        ));
-        match l.header {
-            HeaderKind::Row { line } => n.push(format!("header on line {line}")),
-            HeaderKind::Comment { line } => {
-                n.push(format!("header taken from the comment on line {line}"))
-            }
-            HeaderKind::None => n.push("no header row: columns known by number".into()),
-        }
-        if let Some(u) = l.units_row {
-            n.push(format!("units row on line {u}"));
-        }
-        for (i, c) in l.axes.iter().enumerate() {
-            let ax = ["x", "y", "z"][i];
-            match c {
-                Some(c) => n.push(format!(
-                    "{ax} from column {} `{}` ({}{}, units from {}{})",
-                    c.index + 1,
-                    c.header,
-                    c.units.name(),
-                    if c.scale < 0.0 { ", sign flipped" } else { "" },
-                    c.units_origin.describe(),
-                    if c.explicit {
-                        ", as named"
-                    } else {
-                        ", recognised by name"
-                    }
-                )),
-                None if l.excluded[i] => n.push(format!("{ax} excluded as asked")),
-                None => {}
-            }
-        }
-        if l.assumed_z {
-            n.push("single unnamed data column taken as z (vertical)".into());
-        }
-        match &l.time {
-            Some(t) => n.push(format!(
-                "time from column {} `{}` ({}, from {})",
-                t.index + 1,
-                t.header,
-                t.format.name(),
-                t.origin.describe()
-            )),
-            None => n.push("no time column".into()),
-        }
-        n.push(format!(
-            "sample rate {} Hz (from {})",
-            self.fs,
-            match self.rate_origin {
-                Origin::Values => "the time stamps".into(),
-                o => o.describe(),
-            }
-        ));
-        if let Some(r) = &self.rate_note {
-            n.push(r.clone());
-        }
-        if self.resample {
-            let g = &self.gaps;
-            if g.count == 0 {
-                n.push("resampled onto a uniform grid; no gaps longer than 1.5 steps".into());
-            } else {
-                let (len, line, t) = g.longest.unwrap_or_default();
-                let listed: Vec<String> = g
-                    .first
-                    .iter()
-                    .map(|(line, t, d)| format!("{d:.4} s before line {line} (t = {t:.3} s)"))
-                    .collect();
-                n.push(format!(
-                    "resampling filled {} gaps, {:.4} s in total, longest {len:.4} s before line {line} (t = {t:.3} s): {}{}",
-                    g.count,
-                    g.total_s,
-                    listed.join("; "),
-                    if g.count as usize > listed.len() { "; ..." } else { "" }
-                ));
-            }
-        }
-        if let Some((s, line)) = l.metadata_samples {
-            if self.done && !self.resample && s != self.emitted {
-                n.push(format!(
-                    "WARNING: metadata line {line} declares {s} samples, the file holds {} (truncated or edited?)",
-                    self.emitted
-                ));
-            }
-        }
-        n
+    /// A note on the rate when the given one overrode the metadata.
+    pub fn rate_note(&self) -> Option<&String> {
+        self.rate_note.as_ref()
+    }
+
+    /// True when irregular stamps are interpolated onto a uniform grid.
+    pub fn resampling(&self) -> bool {
+        self.resample
+    }
+
+    /// True once the end of the log has been reached.
+    pub fn finished(&self) -> bool {
+        self.done
+    }
+
+    /// Samples handed out so far.
+    pub fn emitted(&self) -> u64 {
+        self.emitted
     }
 
     fn parse_err(&self, line: u64, column: Option<usize>, message: String) -> Error {
@@ -854,6 +773,18 @@ fn parse_row_with(
     }
     let dc = layout.decimal_comma;
     let cell_text = |c: &[u8]| String::from_utf8_lossy(&c[..c.len().min(40)]).into_owned();
+    let bad_cell =
+        |idx: usize, header: &str, what: &str, cell: &[u8], non_finite: bool, how: &str| {
+            let shown = cell_text(cell);
+            let msg = if non_finite {
+                format!("non-finite {what} `{shown}` in column `{header}`")
+            } else if cell.is_empty() {
+                format!("empty cell in column `{header}`")
+            } else {
+                format!("non-numeric {what} `{shown}` in column `{header}`{how}")
+            };
+            perr(Some(idx + 1), msg)
+        };
     let mut t = f64::NAN;
     if let Some(tc) = &layout.time {
         let (a, b) = fields[tc.index];
@@ -865,32 +796,10 @@ fn parse_row_with(
         };
         match v {
             Some(v) if v.is_finite() => t = v,
-            Some(_) => {
-                return Err(perr(
-                    Some(tc.index + 1),
-                    format!(
-                        "non-finite time `{}` in column `{}`",
-                        cell_text(cell),
-                        tc.header
-                    ),
-                ))
-            }
-            None if cell.is_empty() => {
-                return Err(perr(
-                    Some(tc.index + 1),
-                    format!("empty cell in column `{}`", tc.header),
-                ))
-            }
+            Some(_) => return Err(bad_cell(tc.index, &tc.header, "time", cell, true, "")),
             None => {
-                return Err(perr(
-                    Some(tc.index + 1),
-                    format!(
-                        "non-numeric time `{}` in column `{}` (read as {})",
-                        cell_text(cell),
-                        tc.header,
-                        tc.format.name()
-                    ),
-                ))
+                let how = format!(" (read as {})", tc.format.name());
+                return Err(bad_cell(tc.index, &tc.header, "time", cell, false, &how));
             }
         }
     }
@@ -906,8 +815,10 @@ fn parse_row_with(
             Some(v) if (v * col.scale).is_finite() => {
                 let si = v * col.scale;
                 if si.abs() > max_accel {
-                    let when = if t.is_nan() {
+                    let when = if t.is_nan() && fs > 0.0 {
                         format!("t = {:.4} s", row_index as f64 / fs)
+                    } else if t.is_nan() {
+                        format!("data row {}", row_index + 1)
                     } else {
                         format!("time stamp {t}")
                     };
@@ -927,42 +838,15 @@ fn parse_row_with(
                 }
                 vals[ax] = si;
             }
-            Some(_) => {
-                return Err(perr(
-                    Some(col.index + 1),
-                    format!(
-                        "non-finite value `{}` in column `{}`",
-                        cell_text(cell),
-                        col.header
-                    ),
-                ))
-            }
-            None if cell.is_empty() => {
-                return Err(perr(
-                    Some(col.index + 1),
-                    format!("empty cell in column `{}`", col.header),
-                ))
-            }
+            Some(_) => return Err(bad_cell(col.index, &col.header, "value", cell, true, "")),
             None => {
-                let shown = cell_text(cell);
-                let hint = if layout.delimiter != Delimiter::Whitespace
-                    && shown.split_whitespace().count() > 1
-                {
-                    Some(Fix::Delimiter)
+                let how = format!(" (columns separated by {})", layout.delimiter.name());
+                let e = bad_cell(col.index, &col.header, "value", cell, false, &how);
+                let several = String::from_utf8_lossy(cell).split_whitespace().count() > 1;
+                return Err(if layout.delimiter != Delimiter::Whitespace && several {
+                    e.with_fixes(vec![Fix::Delimiter])
                 } else {
-                    None
-                };
-                let e = perr(
-                    Some(col.index + 1),
-                    format!(
-                        "non-numeric value `{shown}` in column `{}` (columns separated by {})",
-                        col.header,
-                        layout.delimiter.name()
-                    ),
-                );
-                return Err(match hint {
-                    Some(h) => e.with_fixes(vec![h]),
-                    None => e,
+                    e
                 });
             }
         }
@@ -1286,12 +1170,12 @@ mod tests {
             Origin::Metadata { line: 1 }
         );
         read_all(&mut s).unwrap();
-        assert!(!s.notes().iter().any(|n| n.contains("WARNING")));
+        assert!(!s.reading_notes().iter().any(|n| n.contains("WARNING")));
         // the option wins, and says so
         let s = open_str(text, &opts_rate(400.0)).unwrap();
         assert_eq!(s.sample_rate(), 400.0);
         assert!(s
-            .notes()
+            .reading_notes()
             .iter()
             .any(|n| n.contains("overrides metadata line 2")));
         // declared sample count not met: flagged
@@ -1301,7 +1185,10 @@ mod tests {
         )
         .unwrap();
         read_all(&mut s).unwrap();
-        assert!(s.notes().iter().any(|n| n.contains("declares 30 samples")));
+        assert!(s
+            .reading_notes()
+            .iter()
+            .any(|n| n.contains("declares 30 samples")));
         // metadata contradicting the header: refused
         let e = open_str("# units: m/s2\nz [g]\n1\n1\n", &opts_rate(100.0)).unwrap_err();
         assert!(e.to_string().contains("contradicts itself"), "{e}");
@@ -1378,6 +1265,9 @@ mod tests {
         assert_eq!(g.count, 1);
         assert!((g.total_s - 0.2).abs() < 1e-9);
         assert_eq!(g.first[0].0, 5);
-        assert!(s.notes().iter().any(|n| n.contains("filled 1 gaps")));
+        assert!(s
+            .reading_notes()
+            .iter()
+            .any(|n| n.contains("filled 1 gaps")));
     }
 }
