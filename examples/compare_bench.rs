@@ -12,8 +12,8 @@
 
 use std::time::Instant;
 use wbv::analysis::{analyze_source, AnalysisOptions};
-use wbv::compare::{compare_source, CompareOptions, DEFAULT_MASSES_KG};
-use wbv::seat::{Preload, SeatModel};
+use wbv::compare::{compare_source, CompareOptions};
+use wbv::seat::SeatModel;
 use wbv::terrain::{cab_source, TerrainSpec, Vehicle};
 
 fn vm_hwm_mb() -> f64 {
@@ -43,12 +43,8 @@ fn main() {
         .iter()
         .map(|s| SeatModel::preset(s).unwrap())
         .collect();
-    let opts = CompareOptions {
-        seats,
-        masses: DEFAULT_MASSES_KG.to_vec(),
-        preload: Preload::Tuned,
-        analysis: AnalysisOptions::default(),
-    };
+    // default masses, tuned preload, default evaluation
+    let opts = CompareOptions::new(seats);
     println!(
         "input: {hours} h at {fs} Hz ({} samples per axis), 3 seats x {} masses",
         (dur * fs) as u64,

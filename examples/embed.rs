@@ -33,6 +33,8 @@ fn main() -> wbv::Result<()> {
         masses: vec![65.0, 95.0],
         preload: Preload::Tuned,
         analysis: AnalysisOptions::default(),
+        baseline: None,
+        curves: false,
     };
     let c = compare_source(&mut floor, &opts, None)?;
     for r in &c.results {

@@ -43,6 +43,16 @@ pub enum Method {
     Fft,
 }
 
+impl Method {
+    /// The serde spelling: `iir`, `fft`.
+    pub fn key(self) -> &'static str {
+        match self {
+            Method::Iir => "iir",
+            Method::Fft => "fft",
+        }
+    }
+}
+
 /// Options of an analysis.
 #[derive(Debug, Clone)]
 pub struct AnalysisOptions {
@@ -288,8 +298,11 @@ impl Analysis {
 
 /// Per-axis processing chain (filter + accumulators), one per present axis.
 struct Chain {
-    /// The IIR weighting (None in FFT mode when fs is below the IIR minimum).
+    /// The IIR weighting (None in FFT mode).
     filter: Option<weighting::SosFilter>,
+    /// FFT mode: the raw record, held until `finish` weights it at once.
+    held: Option<Vec<f64>>,
+    weighting: Weighting,
     acc: AxisAccumulator,
     spectrum: Option<SpectrumAccumulator>,
     scratch: Vec<f64>,
@@ -311,10 +324,9 @@ pub const PRIME_SECONDS: f64 = 1.0;
 
 impl Chain {
     fn run(&mut self, raw: &[f64]) {
-        let filter = self
-            .filter
-            .as_mut()
-            .expect("AnalysisSink::push needs an IIR weighting (Method::Iir)");
+        let Some(filter) = self.filter.as_mut() else {
+            return;
+        };
         self.scratch.clear();
         self.scratch.extend_from_slice(raw);
         filter.process_block(&mut self.scratch);
@@ -342,6 +354,10 @@ impl Chain {
     }
 
     fn push(&mut self, raw: &[f64]) {
+        if let Some(h) = self.held.as_mut() {
+            h.extend_from_slice(raw);
+            return;
+        }
         if self.primed {
             self.run(raw);
             return;
@@ -362,6 +378,7 @@ impl Chain {
 /// themselves (e.g. a seat simulator).
 pub struct AnalysisSink {
     opts: AnalysisOptions,
+    fs: f64,
     chains: [Option<Chain>; 3],
 }
 
@@ -424,18 +441,15 @@ impl AnalysisSink {
                     )
                 }
                 // the FFT path applies the analog response at any rate
-                Method::Fft => (
-                    SosPlan::design(opts.weightings[i], fs)
-                        .ok()
-                        .map(|p| p.filter()),
-                    0.0,
-                ),
+                Method::Fft => (None, 0.0),
             };
             let mut acc = AxisAccumulator::new(fs, opts.tau_s);
             if opts.history {
                 acc = acc.with_history();
             }
             chains[i] = Some(Chain {
+                held: (opts.method == Method::Fft).then(Vec::new),
+                weighting: opts.weightings[i],
                 filter,
                 acc,
                 spectrum: opts.spectrum.then(|| SpectrumAccumulator::new(fs)),
@@ -451,15 +465,14 @@ impl AnalysisSink {
         }
         Ok(AnalysisSink {
             opts: opts.clone(),
+            fs,
             chains,
         })
     }
 
-    /// Weight and accumulate one block (IIR path).
-    ///
-    /// # Panics
-    /// If the sink was made for [`Method::Fft`] at a rate the IIR design
-    /// rejects (a contract break: use [`analyze_source`] for FFT).
+    /// Weight and accumulate one block (IIR), or hold it for the FFT
+    /// weighting of the whole record in [`AnalysisSink::finish`] (FFT: memory
+    /// grows with the record).
     pub fn push(&mut self, block: &Block) {
         for i in 0..3 {
             let (Some(chain), true) = (self.chains[i].as_mut(), block.present[i]) else {
@@ -472,23 +485,17 @@ impl AnalysisSink {
         }
     }
 
-    /// Accumulate one axis whose weighting was applied elsewhere (FFT path).
-    fn push_weighted(&mut self, axis: usize, raw: &[f64], weighted: &[f64]) {
-        if let Some(chain) = self.chains[axis].as_mut() {
-            chain.acc.push(raw, weighted);
-            if let Some(s) = chain.spectrum.as_mut() {
-                s.push(raw);
-            }
-        }
-    }
-
     /// Samples accumulated so far (first present axis).
     pub fn samples(&self) -> u64 {
         self.chains
             .iter()
             .flatten()
             .next()
-            .map(|c| c.acc.samples() + c.pending.len() as u64)
+            .map(|c| {
+                c.acc.samples()
+                    + c.pending.len() as u64
+                    + c.held.as_ref().map_or(0, |h| h.len() as u64)
+            })
             .unwrap_or(0)
     }
 
@@ -497,7 +504,19 @@ impl AnalysisSink {
     /// # Errors
     /// [`Error::Input`] when the record is too short for a metric.
     pub fn finish(mut self, input: InputInfo) -> Result<Analysis> {
+        let fs = self.fs;
         for chain in self.chains.iter_mut().flatten() {
+            if let Some(raw) = chain.held.take() {
+                // FFT path: the analog response applied to the whole record
+                if !raw.is_empty() {
+                    let w = weighting::weight_fft(chain.weighting, fs, &raw)?;
+                    chain.acc.push(&raw, &w);
+                    if let Some(s) = chain.spectrum.as_mut() {
+                        s.push(&raw);
+                    }
+                }
+                chain.primed = true;
+            }
             chain.flush();
         }
         let opts = &self.opts;
@@ -619,33 +638,10 @@ pub fn analyze_source(
     let present = source.axes();
     let mut sink = AnalysisSink::new(fs, present, opts)?;
     let mut block = Block::new(present);
-    match opts.method {
-        Method::Iir => {
-            while source.next_block(&mut block)? {
-                sink.push(&block);
-                if let Some(p) = progress {
-                    p(sink.samples());
-                }
-            }
-        }
-        Method::Fft => {
-            let mut data: [Vec<f64>; 3] = Default::default();
-            while source.next_block(&mut block)? {
-                for i in 0..3 {
-                    if present[i] {
-                        data[i].extend_from_slice(&block.channels[i]);
-                    }
-                }
-                if let Some(p) = progress {
-                    p(data.iter().map(|d| d.len()).max().unwrap_or(0) as u64);
-                }
-            }
-            for i in 0..3 {
-                if present[i] && !data[i].is_empty() {
-                    let w = weighting::weight_fft(opts.weightings[i], fs, &data[i])?;
-                    sink.push_weighted(i, &data[i], &w);
-                }
-            }
+    while source.next_block(&mut block)? {
+        sink.push(&block);
+        if let Some(p) = progress {
+            p(sink.samples());
         }
     }
     let samples = sink.samples();

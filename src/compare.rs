@@ -21,7 +21,7 @@ use crate::error::{Error, Result};
 use crate::exposure::{Status, TimeTo};
 use crate::seat::{Preload, SeatModel};
 use crate::signal::{Block, Source};
-use crate::sim::SeatSim;
+use crate::sim::{transmissibility, Curve, Method as SweepMethod, SeatSim, TABLE_A1_FREQS_HZ};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -40,6 +40,60 @@ pub const DC_BLOCK_HZ: f64 = 0.05;
 /// tests use a light 52-55 kg and a heavy 98 kg operator).
 pub const DEFAULT_MASSES_KG: [f64; 7] = [55.0, 65.0, 75.0, 81.9, 85.0, 95.0, 105.0];
 
+/// End-stop impact rate above which a seat option is flagged, impacts per
+/// minute of record at any operator mass. Each impact is a shock the
+/// operator feels through the seat (it raises VDV and the crest factor and is
+/// what ISO 2631-5 assesses); a seat that bottoms out more than once a minute
+/// has used up its travel for that input, whatever its A(8). The value is this
+/// tool's choice (no standard gives one); it is stated in every output.
+pub const ENDSTOP_RATE_LIMIT_PER_MIN: f64 = 1.0;
+
+/// Two daily A(8) values that agree to this (the precision of the tables,
+/// m/s^2) are a tie in a ranking, broken by VDV.
+pub const A8_TIE_M_S2: f64 = 0.001;
+
+/// The ranking rule, as stated in outputs.
+pub fn ranking_rule() -> String {
+    format!(
+        "options whose end stops are hit more than {ENDSTOP_RATE_LIMIT_PER_MIN} times per minute at any mass rank after all options that are not; \
+         then by mean daily A(8) (equal to {A8_TIE_M_S2} m/s^2 is a tie), ties broken by mean daily VDV; equal values share a rank"
+    )
+}
+
+/// Rank items by the rule of [`ranking_rule`]: `keys[i] = (flagged,
+/// mean A(8), mean VDV)`. Returns the competition rank (1 = best) of each
+/// item; items with equal keys share a rank.
+pub fn rank(keys: &[(bool, f64, f64)]) -> Vec<usize> {
+    // A(8) compared in steps of A8_TIE_M_S2 (rounded: transitive), NaN last
+    let bucket = |a: f64| {
+        if a.is_nan() {
+            i64::MAX
+        } else {
+            (a / A8_TIE_M_S2).round() as i64
+        }
+    };
+    let key = |i: usize| (keys[i].0, bucket(keys[i].1));
+    let cmp = |a: usize, b: usize| {
+        key(a).cmp(&key(b)).then(
+            keys[a]
+                .2
+                .partial_cmp(&keys[b].2)
+                .unwrap_or_else(|| keys[a].2.is_nan().cmp(&keys[b].2.is_nan())),
+        )
+    };
+    let mut order: Vec<usize> = (0..keys.len()).collect();
+    order.sort_by(|&a, &b| cmp(a, b));
+    let mut ranks = vec![0; keys.len()];
+    for (pos, &i) in order.iter().enumerate() {
+        ranks[i] = match pos {
+            0 => 1,
+            _ if cmp(order[pos - 1], i).is_eq() => ranks[order[pos - 1]],
+            _ => pos + 1,
+        };
+    }
+    ranks
+}
+
 /// Options of a comparison.
 #[derive(Debug, Clone)]
 pub struct CompareOptions {
@@ -51,6 +105,147 @@ pub struct CompareOptions {
     pub preload: Preload,
     /// Evaluation settings (weightings, k, exposure time, spectrum, history).
     pub analysis: AnalysisOptions,
+    /// The option all others are compared against: an option id or name.
+    /// None: the stock seat preset ([`STOCK_SEAT`]) if it is an option.
+    pub baseline: Option<String>,
+    /// Also compute the transmissibility curves of every option at the chart
+    /// mass (for reports; [`Comparison::transmissibility`]).
+    pub curves: bool,
+}
+
+impl CompareOptions {
+    /// Options with the default masses, tuned preload, default evaluation,
+    /// the stock baseline and no curves.
+    pub fn new(seats: Vec<SeatModel>) -> Self {
+        CompareOptions {
+            seats,
+            masses: DEFAULT_MASSES_KG.to_vec(),
+            preload: Preload::Tuned,
+            analysis: AnalysisOptions::default(),
+            baseline: None,
+            curves: false,
+        }
+    }
+}
+
+/// Reference operator mass of the paper (Table 1), kg.
+pub const REFERENCE_MASS_KG: f64 = 81.9;
+/// Base amplitude of the report's transmissibility curves (paper Table A1), m.
+pub const CURVE_AMPLITUDE_M: f64 = 0.0025;
+
+/// The mass of `masses` closest to the paper's 81.9 kg: the mass of the
+/// report's spectra, running r.m.s. and transmissibility charts.
+pub fn chart_mass(masses: &[f64]) -> f64 {
+    masses
+        .iter()
+        .copied()
+        .min_by(|a, b| {
+            (a - REFERENCE_MASS_KG)
+                .abs()
+                .partial_cmp(&(b - REFERENCE_MASS_KG).abs())
+                .unwrap_or(std::cmp::Ordering::Equal)
+        })
+        .unwrap_or(REFERENCE_MASS_KG)
+}
+
+/// Numerical transmissibility of each seat at `mass_kg`, 2.5 mm, the
+/// paper's Table A1 frequencies (with friction and end stops).
+///
+/// # Errors
+/// Simulation errors.
+pub fn transmissibility_curves(
+    seats: &[SeatModel],
+    mass_kg: f64,
+    preload: Preload,
+) -> Result<Vec<Curve>> {
+    seats
+        .iter()
+        .map(|s| {
+            transmissibility(
+                s,
+                mass_kg,
+                preload,
+                CURVE_AMPLITUDE_M,
+                &TABLE_A1_FREQS_HZ,
+                SweepMethod::Numerical,
+            )
+        })
+        .collect()
+}
+
+/// Unique identifiers of seat options: the model name, or, when two options
+/// share a name, the name with its file (`qzs (my-qzs.toml)`; the full path
+/// if the file names agree too). A preset keeps its bare name.
+pub fn option_ids(seats: &[SeatModel]) -> Vec<String> {
+    let file = |s: &SeatModel, full: bool| {
+        s.source.as_ref().map(|p| {
+            if full {
+                p.display().to_string()
+            } else {
+                p.file_name()
+                    .map(|f| f.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| p.display().to_string())
+            }
+        })
+    };
+    let mut ids: Vec<String> = seats.iter().map(|s| s.name().to_string()).collect();
+    for full in [false, true] {
+        let snapshot = ids.clone();
+        for (i, s) in seats.iter().enumerate() {
+            if snapshot.iter().filter(|x| **x == snapshot[i]).count() > 1 {
+                if let Some(f) = file(s, full) {
+                    ids[i] = format!("{} ({f})", s.name());
+                }
+            }
+        }
+    }
+    ids
+}
+
+/// Where a seat option comes from: `preset` or its file path.
+pub fn option_source(s: &SeatModel) -> String {
+    s.source
+        .as_ref()
+        .map(|p| p.display().to_string())
+        .unwrap_or_else(|| "preset".into())
+}
+
+/// The index of the baseline option: `wanted` (an id or a name; an error
+/// if it matches none or several), else the stock seat preset if present.
+///
+/// # Errors
+/// [`Error::Unknown`] listing the option ids, or [`Error::Argument`] for an
+/// ambiguous name.
+pub fn baseline_index(
+    seats: &[SeatModel],
+    ids: &[String],
+    wanted: Option<&str>,
+) -> Result<Option<usize>> {
+    let Some(w) = wanted else {
+        return Ok(seats
+            .iter()
+            .position(|s| s.source.is_none() && s.name() == STOCK_SEAT));
+    };
+    if let Some(i) = ids.iter().position(|id| id == w) {
+        return Ok(Some(i));
+    }
+    let by_name: Vec<usize> = (0..seats.len()).filter(|&i| seats[i].name() == w).collect();
+    match by_name.len() {
+        1 => Ok(Some(by_name[0])),
+        0 => Err(Error::Unknown {
+            what: "baseline seat option".into(),
+            name: w.into(),
+            valid: ids.to_vec(),
+        }),
+        _ => Err(Error::Argument {
+            what: "baseline".into(),
+            value: w.into(),
+            message: format!(
+                "several options are named `{w}`: give one of {}",
+                ids.join(", ")
+            ),
+        }),
+    }
 }
 
 /// First-order DC blocker y[n] = a (y[n-1] + x[n] - x[n-1]), primed so the
@@ -187,7 +382,10 @@ pub struct Change {
 /// One seat option at one operator mass.
 #[derive(Debug, Clone, Serialize)]
 pub struct SeatResult {
+    /// Option id: the model name, with its file when two options share a name.
     pub seat: String,
+    /// `preset` or the seat file.
+    pub seat_source: String,
     pub mass_kg: f64,
     pub preload: Preload,
     /// Seat-top axes: z simulated, x and y taken from the floor.
@@ -209,13 +407,18 @@ pub struct SeatResult {
     pub status: Status,
     /// End-stop impacts over the record (all stages).
     pub endstop_impacts: u64,
+    /// End-stop impacts per minute of record.
+    pub impacts_per_min: f64,
+    /// More than [`ENDSTOP_RATE_LIMIT_PER_MIN`] impacts per minute.
+    pub endstop_flag: bool,
     /// End-stop impacts per stage `[cushion, suspension]` (SDOF: second 0).
     pub endstop_impacts_per_stage: [u64; 2],
     /// Largest displacement about equilibrium per stage, m.
     pub max_rel_disp_m: [f64; 2],
     /// Fraction of time the friction stage was stuck.
     pub stuck_fraction: f64,
-    /// Change against the stock seat at the same mass (null for the stock seat itself).
+    /// Change against the baseline option at the same mass (null for the
+    /// baseline itself, or without a baseline).
     pub change_vs_stock: Option<Change>,
     /// True when x or y sets the daily A(8): a vertical cushion cannot lower it.
     pub horizontal_dominates: bool,
@@ -224,15 +427,64 @@ pub struct SeatResult {
     pub notes: Vec<Note>,
 }
 
+/// What a report says about one seat option over all masses, judged with
+/// the limits stored in each result.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct OptionFindings {
+    pub seat: String,
+    pub seat_source: String,
+    /// Masses evaluated.
+    pub masses: usize,
+    /// Lowest and highest daily A(8) over the masses, m/s^2.
+    pub a8_range: [f64; 2],
+    /// Lowest and highest SEAT value.
+    pub seat_factor_range: [f64; 2],
+    /// Masses whose status is at or above the EAV (includes above the ELV).
+    pub at_or_above_eav: usize,
+    /// Masses at or above the ELV.
+    pub at_or_above_elv: usize,
+    /// Mean daily A(8) and VDV over the masses.
+    pub mean_a8: f64,
+    pub mean_vdv: f64,
+    /// Mean change of the daily A(8) / seat-top a_wz against the baseline, %.
+    pub mean_a8_change_pct: Option<f64>,
+    pub mean_aw_z_change_pct: Option<f64>,
+    /// End-stop impacts over all masses.
+    pub endstop_impacts: u64,
+    /// Mean impacts per hour of record over the masses.
+    pub impacts_per_hour: f64,
+    /// Highest impact rate at any mass, per minute.
+    pub max_impacts_per_min: f64,
+    /// The mass with the most impacts (null without impacts).
+    pub worst_mass_kg: Option<f64>,
+    /// End stops hit more than [`ENDSTOP_RATE_LIMIT_PER_MIN`] per minute at any mass.
+    pub endstop_flag: bool,
+    /// Masses at which a horizontal axis sets the daily A(8).
+    pub horizontal_dominates: usize,
+    /// Rank by [`ranking_rule`] (1 = best).
+    pub rank: usize,
+}
+
 /// Result of a comparison. Renderers only read this.
 #[derive(Debug, Clone, Serialize)]
 pub struct Comparison {
     /// Floor analysis (all axes, exposure without any seat).
     pub floor: Analysis,
     pub results: Vec<SeatResult>,
+    /// Option ids in input order.
     pub seats: Vec<String>,
     pub masses_kg: Vec<f64>,
     pub preload: Preload,
+    /// The option changes are computed against (null: none).
+    pub baseline: Option<String>,
+    /// Per-option findings, in option order.
+    pub options: Vec<OptionFindings>,
+    /// The rule of `options[].rank`.
+    pub ranking_rule: String,
+    /// Mass of the spectra, running r.m.s. and transmissibility charts, kg.
+    pub chart_mass_kg: f64,
+    /// Transmissibility of each option at `chart_mass_kg` (empty unless asked for).
+    pub transmissibility: Vec<Curve>,
     pub notes: Vec<Note>,
 }
 
@@ -318,7 +570,52 @@ pub fn compare_source(
         return Err(Error::input("no seat options to compare"));
     }
     validate_masses(&opts.masses)?;
+    let ids = option_ids(&opts.seats);
+    let baseline = baseline_index(&opts.seats, &ids, opts.baseline.as_deref())?;
     let mut floor_sink = AnalysisSink::new(fs, present, &opts.analysis)?;
+    let mut jobs = build_jobs(opts, fs)?;
+    let mut block = Block::new(present);
+    while source.next_block(&mut block)? {
+        floor_sink.push(&block);
+        jobs.par_iter_mut().try_for_each(|j| j.push(&block))?;
+        if let Some(p) = progress {
+            p(floor_sink.samples());
+        }
+    }
+    let samples = floor_sink.samples();
+    let input = InputInfo::new(source.label(), fs, samples);
+    let floor = floor_sink.finish(input)?;
+    let mut results = jobs
+        .into_iter()
+        .map(|job| seat_result(job, opts, &ids, &floor))
+        .collect::<Result<Vec<_>>>()?;
+    apply_changes(&mut results, baseline.map(|b| ids[b].as_str()));
+    let options = option_findings(&ids, &opts.seats, &results, floor.input.duration_s);
+    let chart_mass_kg = chart_mass(&opts.masses);
+    let transmissibility = if opts.curves {
+        transmissibility_curves(&opts.seats, chart_mass_kg, opts.preload)?
+    } else {
+        Vec::new()
+    };
+    let notes = comparison_notes(opts.preload, &floor);
+    Ok(Comparison {
+        floor,
+        results,
+        seats: ids.clone(),
+        masses_kg: opts.masses.clone(),
+        preload: opts.preload,
+        baseline: baseline.map(|b| ids[b].clone()),
+        options,
+        ranking_rule: ranking_rule(),
+        chart_mass_kg,
+        transmissibility,
+        notes,
+    })
+}
+
+/// One job per seat option x mass, before any sample is read (so a bad
+/// model or mass fails early).
+fn build_jobs(opts: &CompareOptions, fs: f64) -> Result<Vec<Job>> {
     let mut jobs = Vec::new();
     for (si, seat) in opts.seats.iter().enumerate() {
         for &m in &opts.masses {
@@ -333,113 +630,200 @@ pub fn compare_source(
             });
         }
     }
-    let mut block = Block::new(present);
-    while source.next_block(&mut block)? {
-        floor_sink.push(&block);
-        jobs.par_iter_mut().try_for_each(|j| j.push(&block))?;
-        if let Some(p) = progress {
-            p(floor_sink.samples());
+    Ok(jobs)
+}
+
+/// The result of one finished job: seat-top z with the floor x and y.
+fn seat_result(
+    job: Job,
+    opts: &CompareOptions,
+    ids: &[String],
+    floor: &Analysis,
+) -> Result<SeatResult> {
+    let seat_id = ids[job.seat].clone();
+    let stats = job.sim.stats();
+    let impacts = job.sim.endstop_impacts();
+    let z_only = job.sink.finish(InputInfo {
+        path: format!(
+            "{} through {seat_id} ({} kg)",
+            floor.input.path, job.mass_kg
+        ),
+        ..floor.input.clone()
+    })?;
+    let mut axes = BTreeMap::new();
+    for a in [Axis::X, Axis::Y] {
+        if let Some(r) = floor.axis(a) {
+            axes.insert(a, r.clone());
         }
     }
-    let samples = floor_sink.samples();
-    let label = source.label();
-    let input = InputInfo::new(label.clone(), fs, samples);
-    let floor = floor_sink.finish(input.clone())?;
-    let floor_z = floor.axis(Axis::Z).map(|r| r.metrics.clone());
-    let mut results = Vec::with_capacity(jobs.len());
-    for job in jobs {
-        let seat_name = opts.seats[job.seat].name().to_string();
-        let stats = job.sim.stats();
-        let impacts = job.sim.endstop_impacts();
-        let z_only = job.sink.finish(InputInfo {
-            path: format!("{label} through {seat_name} ({} kg)", job.mass_kg),
-            ..input.clone()
-        })?;
-        let mut axes = BTreeMap::new();
-        for a in [Axis::X, Axis::Y] {
-            if let Some(r) = floor.axis(a) {
-                axes.insert(a, r.clone());
-            }
-        }
-        let z = z_only
-            .axis(Axis::Z)
-            .cloned()
-            .ok_or_else(|| Error::input("seat-top z missing"))?;
-        let seat_z = z.metrics.clone();
-        axes.insert(Axis::Z, z);
-        let analysis = Analysis::from_axes(z_only.input.clone(), axes.clone(), &opts.analysis)?;
-        let e = &analysis.exposure;
-        let (seat_factor, vdv_ratio) = match &floor_z {
-            Some(f) if f.aw > 0.0 && f.vdv > 0.0 => (seat_z.aw / f.aw, seat_z.vdv / f.vdv),
-            _ => (f64::NAN, f64::NAN),
-        };
-        let horizontal_dominates = matches!(e.a8_axis, Some(Axis::X | Axis::Y));
-        let mut notes = vec![Note::HorizontalFromFloor];
-        if let (true, Some(axis)) = (horizontal_dominates, e.a8_axis) {
-            notes.push(Note::HorizontalDominates { axis });
-        }
-        if impacts > 0 {
-            notes.push(Note::EndStopImpacts {
-                total: impacts,
-                cushion: stats.impacts[0],
-                suspension: stats.impacts[1],
-            });
-        }
-        results.push(SeatResult {
-            seat: seat_name,
-            mass_kg: job.mass_kg,
-            preload: opts.preload,
-            seat_factor,
-            vdv_ratio,
-            a8: e.a8,
-            a8_axis: e.a8_axis,
-            vdv: e.vdv,
-            vdv_axis: e.vdv_axis,
-            time_to_eav_h: e.time_to_eav_h,
-            time_to_elv_h: e.time_to_elv_h,
-            status: e.status,
-            endstop_impacts: impacts,
-            endstop_impacts_per_stage: stats.impacts,
-            max_rel_disp_m: stats.max_rel_disp_m,
-            stuck_fraction: stats.stuck_fraction(),
-            change_vs_stock: None,
-            horizontal_dominates,
-            axes,
-            analysis,
-            notes,
+    let z = z_only
+        .axis(Axis::Z)
+        .cloned()
+        .ok_or_else(|| Error::input("seat-top z missing"))?;
+    let seat_z = z.metrics.clone();
+    axes.insert(Axis::Z, z);
+    let analysis = Analysis::from_axes(z_only.input.clone(), axes.clone(), &opts.analysis)?;
+    let e = &analysis.exposure;
+    let (seat_factor, vdv_ratio) = match floor.axis(Axis::Z).map(|r| &r.metrics) {
+        Some(f) if f.aw > 0.0 && f.vdv > 0.0 => (seat_z.aw / f.aw, seat_z.vdv / f.vdv),
+        _ => (f64::NAN, f64::NAN),
+    };
+    let horizontal_dominates = matches!(e.a8_axis, Some(Axis::X | Axis::Y));
+    let mut notes = vec![Note::HorizontalFromFloor];
+    if let (true, Some(axis)) = (horizontal_dominates, e.a8_axis) {
+        notes.push(Note::HorizontalDominates { axis });
+    }
+    if impacts > 0 {
+        notes.push(Note::EndStopImpacts {
+            total: impacts,
+            cushion: stats.impacts[0],
+            suspension: stats.impacts[1],
         });
     }
-    // changes against the stock seat at the same mass
+    let minutes = floor.input.duration_s / 60.0;
+    let impacts_per_min = if minutes > 0.0 {
+        impacts as f64 / minutes
+    } else {
+        0.0
+    };
+    Ok(SeatResult {
+        seat: seat_id,
+        seat_source: option_source(&opts.seats[job.seat]),
+        mass_kg: job.mass_kg,
+        preload: opts.preload,
+        seat_factor,
+        vdv_ratio,
+        a8: e.a8,
+        a8_axis: e.a8_axis,
+        vdv: e.vdv,
+        vdv_axis: e.vdv_axis,
+        time_to_eav_h: e.time_to_eav_h,
+        time_to_elv_h: e.time_to_elv_h,
+        status: e.status,
+        endstop_impacts: impacts,
+        impacts_per_min,
+        endstop_flag: impacts_per_min > ENDSTOP_RATE_LIMIT_PER_MIN,
+        endstop_impacts_per_stage: stats.impacts,
+        max_rel_disp_m: stats.max_rel_disp_m,
+        stuck_fraction: stats.stuck_fraction(),
+        change_vs_stock: None,
+        horizontal_dominates,
+        axes,
+        analysis,
+        notes,
+    })
+}
+
+/// Percentage change `new` against `old` (0 when `old` is not positive).
+pub fn pct_change(new: f64, old: f64) -> f64 {
+    if old > 0.0 {
+        100.0 * (new / old - 1.0)
+    } else {
+        0.0
+    }
+}
+
+/// Changes of every result against the baseline option at the same mass.
+fn apply_changes(results: &mut [SeatResult], baseline: Option<&str>) {
+    let Some(base) = baseline else { return };
     let stock: Vec<(f64, f64, f64, f64)> = results
         .iter()
-        .filter(|r| r.seat == STOCK_SEAT)
+        .filter(|r| r.seat == base)
         .map(|r| (r.mass_kg, r.a8, r.vdv, r.axes[&Axis::Z].metrics.aw))
         .collect();
-    for r in &mut results {
-        if r.seat == STOCK_SEAT {
-            continue;
-        }
+    for r in results.iter_mut().filter(|r| r.seat != base) {
         if let Some(&(_, a8, vdv, aw)) = stock.iter().find(|s| (s.0 - r.mass_kg).abs() < 1e-9) {
-            let pct = |new: f64, old: f64| {
-                if old > 0.0 {
-                    100.0 * (new / old - 1.0)
-                } else {
-                    0.0
-                }
-            };
             r.change_vs_stock = Some(Change {
-                a8_pct: pct(r.a8, a8),
-                vdv_pct: pct(r.vdv, vdv),
-                aw_z_pct: pct(r.axes[&Axis::Z].metrics.aw, aw),
+                a8_pct: pct_change(r.a8, a8),
+                vdv_pct: pct_change(r.vdv, vdv),
+                aw_z_pct: pct_change(r.axes[&Axis::Z].metrics.aw, aw),
             });
         }
     }
+}
+
+fn mean(v: impl IntoIterator<Item = f64>) -> Option<f64> {
+    let (n, s) = v
+        .into_iter()
+        .fold((0usize, 0.0), |(n, s), x| (n + 1, s + x));
+    (n > 0).then(|| s / n as f64)
+}
+
+fn range(v: impl IntoIterator<Item = f64>) -> [f64; 2] {
+    v.into_iter()
+        .fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], x| {
+            [lo.min(x), hi.max(x)]
+        })
+}
+
+/// Findings per option over the masses, with ranks.
+fn option_findings(
+    ids: &[String],
+    seats: &[SeatModel],
+    results: &[SeatResult],
+    duration_s: f64,
+) -> Vec<OptionFindings> {
+    let mut out: Vec<OptionFindings> = ids
+        .iter()
+        .zip(seats)
+        .map(|(id, model)| {
+            let rs: Vec<&SeatResult> = results.iter().filter(|r| &r.seat == id).collect();
+            let impacts: u64 = rs.iter().map(|r| r.endstop_impacts).sum();
+            let hours = duration_s / 3600.0 * rs.len() as f64;
+            let max_rate = rs.iter().map(|r| r.impacts_per_min).fold(0.0, f64::max);
+            OptionFindings {
+                seat: id.clone(),
+                seat_source: option_source(model),
+                masses: rs.len(),
+                a8_range: range(rs.iter().map(|r| r.a8)),
+                seat_factor_range: range(rs.iter().map(|r| r.seat_factor)),
+                at_or_above_eav: rs.iter().filter(|r| r.status.at_or_above_eav()).count(),
+                at_or_above_elv: rs.iter().filter(|r| r.status == Status::AboveElv).count(),
+                mean_a8: mean(rs.iter().map(|r| r.a8)).unwrap_or(f64::NAN),
+                mean_vdv: mean(rs.iter().map(|r| r.vdv)).unwrap_or(f64::NAN),
+                mean_a8_change_pct: mean(
+                    rs.iter()
+                        .filter_map(|r| r.change_vs_stock.map(|c| c.a8_pct)),
+                ),
+                mean_aw_z_change_pct: mean(
+                    rs.iter()
+                        .filter_map(|r| r.change_vs_stock.map(|c| c.aw_z_pct)),
+                ),
+                endstop_impacts: impacts,
+                impacts_per_hour: if hours > 0.0 {
+                    impacts as f64 / hours
+                } else {
+                    0.0
+                },
+                max_impacts_per_min: max_rate,
+                worst_mass_kg: rs
+                    .iter()
+                    .filter(|r| r.endstop_impacts > 0)
+                    .max_by_key(|r| r.endstop_impacts)
+                    .map(|r| r.mass_kg),
+                endstop_flag: rs.iter().any(|r| r.endstop_flag),
+                horizontal_dominates: rs.iter().filter(|r| r.horizontal_dominates).count(),
+                rank: 0,
+            }
+        })
+        .collect();
+    let keys: Vec<(bool, f64, f64)> = out
+        .iter()
+        .map(|o| (o.endstop_flag, o.mean_a8, o.mean_vdv))
+        .collect();
+    for (o, r) in out.iter_mut().zip(rank(&keys)) {
+        o.rank = r;
+    }
+    out
+}
+
+fn comparison_notes(preload: Preload, floor: &Analysis) -> Vec<Note> {
     let mut notes = vec![
         Note::HorizontalFromFloor,
         Note::DcBlock {
             corner_hz: DC_BLOCK_HZ,
         },
-        Note::Preload(opts.preload),
+        Note::Preload(preload),
     ];
     if let Some(axis @ (Axis::X | Axis::Y)) = floor.exposure.a8_axis {
         notes.push(Note::FloorHorizontalDominates {
@@ -447,12 +831,5 @@ pub fn compare_source(
             a8: floor.exposure.a8,
         });
     }
-    Ok(Comparison {
-        floor,
-        results,
-        seats: opts.seats.iter().map(|s| s.name().to_string()).collect(),
-        masses_kg: opts.masses.clone(),
-        preload: opts.preload,
-        notes,
-    })
+    notes
 }

@@ -10,7 +10,9 @@
 //! day of more than 24 h.
 
 use crate::analysis::{AnalysisOptions, Axis};
-use crate::compare::{compare_source, validate_masses, CompareOptions, Comparison, STOCK_SEAT};
+use crate::compare::{
+    compare_source, validate_masses, CompareOptions, Comparison, ENDSTOP_RATE_LIMIT_PER_MIN,
+};
 use crate::error::{Error, Result};
 use crate::exposure::{self, CombinationRule, Daily, Limits, Status};
 use crate::seat::{Preload, SeatModel};
@@ -35,6 +37,10 @@ pub struct Settings {
     pub simulate_s: f64,
     /// Seed of synthetic tasks (task i of machine j uses seed + 100 j + i).
     pub seed: u64,
+    /// The option changes are computed against (an option id or name;
+    /// default: the stock seat preset when it is an option).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub baseline: Option<String>,
 }
 
 impl Default for Settings {
@@ -45,6 +51,7 @@ impl Default for Settings {
             rate_hz: 500.0,
             simulate_s: 600.0,
             seed: 1,
+            baseline: None,
         }
     }
 }
@@ -413,9 +420,14 @@ pub struct OptionDay {
     pub vdv: f64,
     pub vdv_axis: Option<Axis>,
     pub status: Status,
-    /// Change of A(8) against the stock seat, % (null for the stock seat or when absent).
+    /// Change of A(8) against the baseline option, % (null for the baseline or without one).
     pub a8_change_pct: Option<f64>,
+    /// End-stop impacts over the simulated records of the tasks.
     pub endstop_impacts: u64,
+    /// Shift-average impact rate: each task's rate weighted by its hours, 1/h.
+    pub impacts_per_hour: f64,
+    /// Some task hits the end stops more than [`ENDSTOP_RATE_LIMIT_PER_MIN`] per minute.
+    pub endstop_flag: bool,
     pub daily: Daily,
 }
 
@@ -429,19 +441,25 @@ pub struct OperatorResult {
 }
 
 /// Fleet-level figures per seat option. Counts are over operator x machine
-/// shifts (one per operator when each drives one machine).
+/// shifts (one per operator when each drives one machine), judged with the
+/// limits stored in each shift's result.
 #[derive(Debug, Clone, Serialize)]
 pub struct OptionSummary {
     pub seat: String,
     pub operators: usize,
+    /// Shifts at or above the EAV (including those above the ELV).
     pub at_or_above_eav: usize,
     pub at_or_above_elv: usize,
     pub mean_a8: f64,
     /// Mean daily VDV, m/s^1.75 (breaks ties of `mean_a8` in the ranking).
     pub mean_vdv: f64,
-    /// Mean A(8) change against the stock seat, % (null without a stock option).
+    /// Mean A(8) change against the baseline, % (null without a baseline).
     pub mean_a8_change_pct: Option<f64>,
-    /// 1 = largest exposure reduction (by mean A(8), then mean VDV); ties share a rank.
+    /// Highest end-stop impact rate of this option in any task at any mass, 1/min.
+    pub max_impacts_per_min: f64,
+    /// `max_impacts_per_min` above [`ENDSTOP_RATE_LIMIT_PER_MIN`].
+    pub endstop_flag: bool,
+    /// Rank by [`crate::compare::ranking_rule`] (1 = best); ties share a rank.
     pub rank: usize,
 }
 
@@ -453,6 +471,10 @@ pub struct FleetResult {
     pub operators: Vec<OperatorResult>,
     pub summary: Vec<OptionSummary>,
     pub combination_rule: String,
+    /// The option changes are computed against (null: none).
+    pub baseline: Option<String>,
+    /// The rule of `summary[].rank`.
+    pub ranking_rule: String,
 }
 
 fn task_source(
@@ -484,13 +506,16 @@ fn task_source(
 }
 
 /// Run the fleet. `on_task` is called before each task (machine, task) and
-/// `progress` with samples processed within the task.
+/// `progress` with samples processed within the task. With `curves`, each
+/// machine's comparisons carry the transmissibility curves at that machine's
+/// chart mass (computed once per machine).
 ///
 /// # Errors
 /// Validation, source and simulation errors, each naming its origin.
 pub fn run_fleet(
     f: &Fleet,
     analysis: &AnalysisOptions,
+    curves: bool,
     on_task: &dyn Fn(&str, &str),
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Result<FleetResult> {
@@ -498,49 +523,105 @@ pub fn run_fleet(
     let seats = f.seat_models()?;
     let mut machines = Vec::new();
     for (mi, m) in f.machines.iter().enumerate() {
-        let mut masses: Vec<f64> = f
-            .operators
-            .iter()
-            .filter(|o| o.drives(&m.name))
-            .map(|o| o.mass_kg)
-            .collect();
-        masses.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
-        masses.dedup();
-        if masses.is_empty() {
-            continue;
+        if let Some(r) = run_machine(f, mi, m, &seats, analysis, curves, on_task, progress)? {
+            machines.push(r);
         }
-        let mut tasks = Vec::new();
-        for (ti, t) in m.tasks.iter().enumerate() {
-            on_task(&m.name, &t.name);
-            let mut src = task_source(f, m, t, f.settings.seed + 100 * mi as u64 + ti as u64)?;
-            let opts = CompareOptions {
-                seats: seats.clone(),
-                masses: masses.clone(),
-                preload: f.settings.preload,
-                analysis: AnalysisOptions {
-                    exposure_s: t.hours * 3600.0,
-                    ..analysis.clone()
+    }
+    let baseline = machines
+        .first()
+        .and_then(|m| m.tasks.first())
+        .and_then(|t| t.comparison.baseline.clone());
+    let operators = operator_days(f, &machines, baseline.as_deref(), analysis.limits)?;
+    let ids = crate::compare::option_ids(&seats);
+    let summary = summarize(&ids, &operators, &machines);
+    Ok(FleetResult {
+        source: f.source_name.clone(),
+        machines,
+        operators,
+        summary,
+        combination_rule: CombinationRule::PerAxis.describe().to_string(),
+        baseline,
+        ranking_rule: crate::compare::ranking_rule(),
+    })
+}
+
+/// Compare every task of one machine over the masses of its operators
+/// (None when nobody drives it).
+#[allow(clippy::too_many_arguments)]
+fn run_machine(
+    f: &Fleet,
+    mi: usize,
+    m: &MachineSpec,
+    seats: &[SeatModel],
+    analysis: &AnalysisOptions,
+    curves: bool,
+    on_task: &dyn Fn(&str, &str),
+    progress: Option<&(dyn Fn(u64) + Sync)>,
+) -> Result<Option<MachineResult>> {
+    let mut masses: Vec<f64> = f
+        .operators
+        .iter()
+        .filter(|o| o.drives(&m.name))
+        .map(|o| o.mass_kg)
+        .collect();
+    masses.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
+    masses.dedup();
+    if masses.is_empty() {
+        return Ok(None);
+    }
+    let curves = if curves {
+        crate::compare::transmissibility_curves(
+            seats,
+            crate::compare::chart_mass(&masses),
+            f.settings.preload,
+        )?
+    } else {
+        Vec::new()
+    };
+    let mut tasks = Vec::new();
+    for (ti, t) in m.tasks.iter().enumerate() {
+        on_task(&m.name, &t.name);
+        let mut src = task_source(f, m, t, f.settings.seed + 100 * mi as u64 + ti as u64)?;
+        let opts = CompareOptions {
+            seats: seats.to_vec(),
+            masses: masses.clone(),
+            preload: f.settings.preload,
+            analysis: AnalysisOptions {
+                exposure_s: t.hours * 3600.0,
+                ..analysis.clone()
+            },
+            baseline: f.settings.baseline.clone(),
+            curves: false,
+        };
+        let mut comparison =
+            compare_source(src.as_mut(), &opts, progress).map_err(|e| match e {
+                Error::Input { path, message } => Error::Input {
+                    path,
+                    message: format!("machine `{}`, task `{}`: {message}", m.name, t.name),
                 },
-            };
-            let comparison =
-                compare_source(src.as_mut(), &opts, progress).map_err(|e| match e {
-                    Error::Input { path, message } => Error::Input {
-                        path,
-                        message: format!("machine `{}`, task `{}`: {message}", m.name, t.name),
-                    },
-                    other => other,
-                })?;
-            tasks.push(TaskResult {
-                name: t.name.clone(),
-                hours: t.hours,
-                comparison,
-            });
-        }
-        machines.push(MachineResult {
-            name: m.name.clone(),
-            tasks,
+                other => other,
+            })?;
+        comparison.transmissibility = curves.clone();
+        tasks.push(TaskResult {
+            name: t.name.clone(),
+            hours: t.hours,
+            comparison,
         });
     }
+    Ok(Some(MachineResult {
+        name: m.name.clone(),
+        tasks,
+    }))
+}
+
+/// Each operator's day on each machine they drive, per seat option: the
+/// tasks combined per axis (`wbv daily` rules) with the evaluation's limits.
+fn operator_days(
+    f: &Fleet,
+    machines: &[MachineResult],
+    baseline: Option<&str>,
+    limits: Limits,
+) -> Result<Vec<OperatorResult>> {
     let mut operators = Vec::new();
     for (o, mr) in f.operators.iter().flat_map(|o| {
         machines
@@ -551,7 +632,7 @@ pub fn run_fleet(
         let mut options = Vec::new();
         for seat in &mr.tasks[0].comparison.seats {
             let mut ops = Vec::new();
-            let mut impacts = 0;
+            let (mut impacts, mut impact_hours, mut flag) = (0, 0.0, false);
             for t in &mr.tasks {
                 let r = t
                     .comparison
@@ -559,9 +640,12 @@ pub fn run_fleet(
                     .ok_or_else(|| Error::input("missing result"))?;
                 ops.push(r.analysis.operation(&t.name, t.hours * 3600.0));
                 impacts += r.endstop_impacts;
+                impact_hours += r.impacts_per_min * 60.0 * t.hours;
+                flag |= r.endstop_flag;
             }
-            let daily = exposure::daily(&ops, CombinationRule::PerAxis, Limits::default())?;
+            let daily = exposure::daily(&ops, CombinationRule::PerAxis, limits)?;
             let e = &daily.exposure;
+            let hours = e.exposure_time_h;
             options.push(OptionDay {
                 seat: seat.clone(),
                 a8: e.a8,
@@ -571,13 +655,22 @@ pub fn run_fleet(
                 status: e.status,
                 a8_change_pct: None,
                 endstop_impacts: impacts,
+                impacts_per_hour: if hours > 0.0 {
+                    impact_hours / hours
+                } else {
+                    0.0
+                },
+                endstop_flag: flag,
                 daily,
             });
         }
-        if let Some(stock) = options.iter().find(|d| d.seat == STOCK_SEAT).map(|d| d.a8) {
+        if let Some(base) = baseline
+            .and_then(|b| options.iter().find(|d| d.seat == b))
+            .map(|d| d.a8)
+        {
             for d in &mut options {
-                if d.seat != STOCK_SEAT && stock > 0.0 {
-                    d.a8_change_pct = Some(100.0 * (d.a8 / stock - 1.0));
+                if Some(d.seat.as_str()) != baseline && base > 0.0 {
+                    d.a8_change_pct = Some(crate::compare::pct_change(d.a8, base));
                 }
             }
         }
@@ -588,56 +681,51 @@ pub fn run_fleet(
             options,
         });
     }
-    let mut summary: Vec<OptionSummary> = seats
+    Ok(operators)
+}
+
+/// Fleet figures per option, ranked by [`crate::compare::ranking_rule`].
+fn summarize(
+    ids: &[String],
+    operators: &[OperatorResult],
+    machines: &[MachineResult],
+) -> Vec<OptionSummary> {
+    let mut summary: Vec<OptionSummary> = ids
         .iter()
-        .map(|s| {
+        .map(|id| {
             let days: Vec<&OptionDay> = operators
                 .iter()
-                .flat_map(|o| o.options.iter().filter(|d| d.seat == s.name()))
+                .flat_map(|o| o.options.iter().filter(|d| &d.seat == id))
                 .collect();
             let n = days.len().max(1) as f64;
             let changes: Vec<f64> = days.iter().filter_map(|d| d.a8_change_pct).collect();
+            let max_rate = machines
+                .iter()
+                .flat_map(|m| &m.tasks)
+                .flat_map(|t| t.comparison.results.iter().filter(|r| &r.seat == id))
+                .map(|r| r.impacts_per_min)
+                .fold(0.0, f64::max);
             OptionSummary {
-                seat: s.name().to_string(),
+                seat: id.clone(),
                 operators: days.len(),
-                at_or_above_eav: days.iter().filter(|d| d.status != Status::BelowEav).count(),
+                at_or_above_eav: days.iter().filter(|d| d.status.at_or_above_eav()).count(),
                 at_or_above_elv: days.iter().filter(|d| d.status == Status::AboveElv).count(),
                 mean_a8: days.iter().map(|d| d.a8).sum::<f64>() / n,
                 mean_vdv: days.iter().map(|d| d.vdv).sum::<f64>() / n,
                 mean_a8_change_pct: (!changes.is_empty())
                     .then(|| changes.iter().sum::<f64>() / changes.len() as f64),
+                max_impacts_per_min: max_rate,
+                endstop_flag: max_rate > ENDSTOP_RATE_LIMIT_PER_MIN,
                 rank: 0,
             }
         })
         .collect();
-    let mut order: Vec<usize> = (0..summary.len()).collect();
-    order.sort_by(|&a, &b| {
-        let key = |i: usize| (summary[i].mean_a8, summary[i].mean_vdv);
-        key(a)
-            .partial_cmp(&key(b))
-            .unwrap_or(std::cmp::Ordering::Equal)
-    });
-    // competition ranking: options with equal daily values share a rank
-    let mut prev: Option<(f64, f64, usize)> = None;
-    for (pos, &i) in order.iter().enumerate() {
-        let key = (summary[i].mean_a8, summary[i].mean_vdv);
-        let rank = match prev {
-            Some((a, v, r))
-                if (a - key.0).abs() <= 1e-9 * a.abs().max(1e-12)
-                    && (v - key.1).abs() <= 1e-9 * v.abs().max(1e-12) =>
-            {
-                r
-            }
-            _ => pos + 1,
-        };
-        summary[i].rank = rank;
-        prev = Some((key.0, key.1, rank));
+    let keys: Vec<(bool, f64, f64)> = summary
+        .iter()
+        .map(|s| (s.endstop_flag, s.mean_a8, s.mean_vdv))
+        .collect();
+    for (s, r) in summary.iter_mut().zip(crate::compare::rank(&keys)) {
+        s.rank = r;
     }
-    Ok(FleetResult {
-        source: f.source_name.clone(),
-        machines,
-        operators,
-        summary,
-        combination_rule: CombinationRule::PerAxis.describe().to_string(),
-    })
+    summary
 }

@@ -21,6 +21,8 @@ fn opts(seats: Vec<SeatModel>, masses: Vec<f64>, preload: Preload) -> CompareOpt
         masses,
         preload,
         analysis: AnalysisOptions::default(),
+        baseline: None,
+        curves: false,
     }
 }
 

@@ -284,6 +284,8 @@ fn unstable_seat_is_an_integration_error_in_compare() {
         masses: vec![80.0],
         preload: Preload::Tuned,
         analysis: AnalysisOptions::default(),
+        baseline: None,
+        curves: false,
     };
     let mut src = lab_source(LabClass::AG2, 20.0, 500.0, 3).unwrap();
     match compare_source(&mut src, &opts, None) {

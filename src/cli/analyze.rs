@@ -208,7 +208,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let text = match args.format {
         Format::Table => wbv::report::analysis_table(&a),
         Format::Json => wbv::report::to_json(&a)?,
-        Format::Csv => wbv::report::analysis_csv(&a),
+        Format::Csv => wbv::report::analysis_csv(&a)?,
     };
     emit(args.output.as_deref(), &text)
 }

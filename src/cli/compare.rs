@@ -80,7 +80,8 @@ pub fn resolve_seats(list: &str) -> anyhow::Result<Vec<SeatModel>> {
   wbv compare --terrain ploughed-field --duration 10min
   wbv compare --input cab.csv --seats stock-foam,qzs --masses 60,80,100 --exposure-time 6h
   wbv compare --profile AG2 --fixed-preload --format json -o ag2.json
-  wbv compare --terrain D --speed-kmh 15 --seats stock-foam,my-cushion.toml --report out/")]
+  wbv compare --terrain D --speed-kmh 15 --seats stock-foam,my-cushion.toml --report out/
+  wbv compare --terrain C --seats qzs,my-qzs.toml --baseline qzs")]
 pub struct Args {
     #[command(flatten)]
     pub input: InputArgs,
@@ -94,6 +95,10 @@ pub struct Args {
     /// Operator masses, kg (default 55,65,75,81.9,85,95,105).
     #[arg(long, value_name = "KG,...")]
     pub masses: Option<String>,
+    /// The option changes are computed against: an option name (or `name (file.toml)`
+    /// when two options share a name). Default: the stock-foam preset, if it is an option.
+    #[arg(long, value_name = "NAME")]
+    pub baseline: Option<String>,
     /// Keep the preload tuned for 81.9 kg instead of re-tuning it for each mass.
     #[arg(long)]
     pub fixed_preload: bool,
@@ -135,21 +140,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             Preload::Tuned
         },
         analysis,
+        baseline: args.baseline.clone(),
+        curves: args.out.report.is_some(),
     };
     let mut src = args.input.source(&args.read)?;
     let label = src.label();
     let cmp = run_compare(src.as_mut(), &opts, &label)?;
     if let Some(dir) = &args.out.report {
-        let curves =
-            wbv::report::html::transmissibility_curves(&opts.seats, &opts.masses, opts.preload)
-                .context("computing transmissibility curves for the report")?;
-        let path = wbv::report::html::write_report(dir, &cmp, &curves, "wbv compare")?;
+        let path = wbv::report::html::write_report(dir, &cmp, "wbv compare")
+            .context("writing the report")?;
         eprintln!("report: {}", path.display());
     }
     let text = match args.out.format {
         Format::Table => wbv::report::compare_table(&cmp),
         Format::Json => wbv::report::to_json(&cmp)?,
-        Format::Csv => wbv::report::compare_csv(&cmp),
+        Format::Csv => wbv::report::compare_csv(&cmp)?,
     };
     emit(args.out.output.as_deref(), &text)
 }

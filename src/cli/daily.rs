@@ -3,10 +3,9 @@
 use super::analyze::{analyze_path, EvalArgs, ReadArgs};
 use super::common::{emit, Format};
 use anyhow::Context;
-use std::fmt::Write;
 use std::path::PathBuf;
 use wbv::analysis::Analysis;
-use wbv::exposure::{self, CombinationRule, Limits};
+use wbv::exposure::{self, CombinationRule};
 
 /// Arguments of `wbv daily`.
 #[derive(Debug, clap::Args)]
@@ -70,78 +69,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .iter()
         .map(|s| load_operation(s, &args))
         .collect::<anyhow::Result<Vec<_>>>()?;
-    let day = exposure::daily(&ops, args.rule, Limits::default())?;
+    let limits = args.eval.options(8.0 * 3600.0)?.limits;
+    let day = exposure::daily(&ops, args.rule, limits)?;
     let text = match args.format {
         Format::Json => wbv::report::to_json(&day)?,
-        Format::Table => daily_table(&day),
-        Format::Csv => daily_csv(&day),
+        Format::Table => wbv::report::daily_table(&day),
+        Format::Csv => wbv::report::daily_csv(&day)?,
     };
     emit(args.output.as_deref(), &text)
-}
-
-fn opt(v: Option<f64>) -> String {
-    v.map(|v| format!("{v:.3}")).unwrap_or_else(|| "-".into())
-}
-
-fn daily_table(d: &exposure::Daily) -> String {
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "{:<32} {:>7} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>7} {:>7}",
-        "operation", "hours", "A8x", "A8y", "A8z", "VDVx", "VDVy", "VDVz", "A8 %", "VDV %"
-    );
-    for o in &d.operations {
-        let _ = writeln!(
-            s,
-            "{:<32} {:>7.2} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>7.1} {:>7.1}",
-            o.name,
-            o.duration_h,
-            opt(o.partial_a8[0]),
-            opt(o.partial_a8[1]),
-            opt(o.partial_a8[2]),
-            opt(o.partial_vdv[0]),
-            opt(o.partial_vdv[1]),
-            opt(o.partial_vdv[2]),
-            100.0 * o.share_a8,
-            100.0 * o.share_vdv
-        );
-    }
-    s.push('\n');
-    wbv::report::exposure_table(&d.exposure, &mut s);
-    s
-}
-
-fn daily_csv(d: &exposure::Daily) -> String {
-    let mut s =
-        String::from("operation,hours,a8_x,a8_y,a8_z,vdv_x,vdv_y,vdv_z,share_a8,share_vdv\n");
-    let f = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
-    for o in &d.operations {
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{},{},{},{},{},{}",
-            wbv::report::csv_field(&o.name),
-            o.duration_h,
-            f(o.partial_a8[0]),
-            f(o.partial_a8[1]),
-            f(o.partial_a8[2]),
-            f(o.partial_vdv[0]),
-            f(o.partial_vdv[1]),
-            f(o.partial_vdv[2]),
-            o.share_a8,
-            o.share_vdv
-        );
-    }
-    let e = &d.exposure;
-    let _ = writeln!(
-        s,
-        "daily,{},{},{},{},{},{},{},,",
-        e.exposure_time_h,
-        f(e.a8_per_axis[0]),
-        f(e.a8_per_axis[1]),
-        f(e.a8_per_axis[2]),
-        f(e.vdv_per_axis[0]),
-        f(e.vdv_per_axis[1]),
-        f(e.vdv_per_axis[2])
-    );
-    s
 }

@@ -1,7 +1,7 @@
 //! `wbv demo`: the built-in realistic case, no arguments needed.
 
 use super::analyze::{EvalArgs, RunningArg};
-use super::fleet::{fleet_table, run_with_report};
+use super::fleet::run_with_report;
 use std::path::PathBuf;
 use wbv::analysis::Method;
 use wbv::fleet::{Fleet, MachineRef, MachineSpec, OperatorSpec, Settings, TaskSpec};
@@ -84,7 +84,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Some(&args.out),
         "wbv demo: tractor shift, three seat options",
     )?;
-    print!("{}", fleet_table(&result));
+    print!("{}", wbv::report::fleet_table(&result));
     for m in &result.machines {
         for t in &m.tasks {
             for n in &t.comparison.notes {

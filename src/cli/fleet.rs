@@ -2,7 +2,6 @@
 
 use super::analyze::EvalArgs;
 use super::common::{emit, progress_bar, with_progress, Format, ReportArgs};
-use std::fmt::Write;
 use std::path::PathBuf;
 use wbv::fleet::{run_fleet, Fleet, FleetResult};
 
@@ -42,85 +41,13 @@ pub fn run_with_report(
             pb.set_message(format!("{m}: {t}"));
         }
     };
-    let result = with_progress(&pb, |cb| run_fleet(fleet, &analysis, &on_task, Some(cb)))?;
+    let result = with_progress(&pb, |cb| {
+        run_fleet(fleet, &analysis, report.is_some(), &on_task, Some(cb))
+    })?;
     if let Some(dir) = report {
-        let seats = fleet.seat_models()?;
-        let masses: Vec<f64> = fleet.operators.iter().map(|o| o.mass_kg).collect();
-        let curves =
-            wbv::report::html::transmissibility_curves(&seats, &masses, fleet.settings.preload)?;
-        wbv::report::html::write_fleet_report(dir, &result, &curves, title)?;
+        wbv::report::html::write_fleet_report(dir, &result, title)?;
     }
     Ok(result)
-}
-
-/// Short table of a fleet result.
-pub fn fleet_table(f: &FleetResult) -> String {
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "{:<18} {:>6} {:<14} {:<12} {:>7} {:>4} {:>7} {:>4} {:>10} {:>7} {:>7}",
-        "operator",
-        "kg",
-        "machine",
-        "seat",
-        "A(8)",
-        "ax",
-        "VDV",
-        "ax",
-        "status",
-        "dA(8)",
-        "impacts"
-    );
-    for o in &f.operators {
-        for d in &o.options {
-            let _ = writeln!(
-                s,
-                "{:<18} {:>6.1} {:<14} {:<12} {:>7.3} {:>4} {:>7.2} {:>4} {:>10} {:>7} {:>7}",
-                o.operator,
-                o.mass_kg,
-                o.machine,
-                d.seat,
-                d.a8,
-                wbv::report::axis_or_dash(d.a8_axis),
-                d.vdv,
-                wbv::report::axis_or_dash(d.vdv_axis),
-                d.status.label(),
-                d.a8_change_pct
-                    .map(|v| format!("{v:+.0}%"))
-                    .unwrap_or_else(|| "-".into()),
-                d.endstop_impacts
-            );
-        }
-    }
-    let horiz = f
-        .operators
-        .iter()
-        .flat_map(|o| o.options.iter())
-        .filter(|d| matches!(d.a8_axis, Some(wbv::signal::Axis::X | wbv::signal::Axis::Y)))
-        .count();
-    if horiz > 0 {
-        let _ = writeln!(
-            s,
-            "\nnote: for {horiz} operator x option rows a horizontal axis (1.4 a_wx or 1.4 a_wy) sets the daily A(8): a vertical cushion cannot lower it further; seat-top x and y are the floor's"
-        );
-    }
-    let _ = writeln!(s, "\nfleet summary (ranked by mean daily A(8)):");
-    let mut sum: Vec<_> = f.summary.iter().collect();
-    sum.sort_by_key(|x| x.rank);
-    for x in sum {
-        let _ = writeln!(
-            s,
-            "  {}. {:<12} mean A(8) {:.3} m/s^2 ({}), {} of {} operators at/above EAV, {} at/above ELV",
-            x.rank,
-            x.seat,
-            x.mean_a8,
-            x.mean_a8_change_pct.map(|v| format!("{v:+.1} % vs stock")).unwrap_or_else(|| "baseline".into()),
-            x.at_or_above_eav,
-            x.operators,
-            x.at_or_above_elv
-        );
-    }
-    s
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -135,9 +62,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         eprintln!("report: {}", dir.join("index.html").display());
     }
     let text = match args.out.format {
-        Format::Table => fleet_table(&result),
+        Format::Table => wbv::report::fleet_table(&result),
         Format::Json => wbv::report::to_json(&result)?,
-        Format::Csv => wbv::report::fleet_operators_csv(&result),
+        Format::Csv => wbv::report::fleet_operators_csv(&result)?,
     };
     emit(args.out.output.as_deref(), &text)
 }

@@ -4,10 +4,9 @@
 
 use super::common::{emit, stderr_is_tty, Format, OutPath};
 use anyhow::Context;
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use wbv::seat::{Preload, QzsForm, SeatModel};
-use wbv::sim::{self, Curve, Method};
+use wbv::sim::{self, Method};
 
 /// Solution method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -136,12 +135,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let text = match args.format {
         Format::Json => {
-            let mut s = serde_json::to_string_pretty(&serde_json::json!({ "curves": curves }))?;
+            let mut s = serde_json::to_string_pretty(&serde_json::json!({
+                "curves": curves,
+                "peaks": curves.iter().map(|c| c.peak()).collect::<Vec<_>>(),
+            }))?;
             s.push('\n');
             s
         }
-        Format::Csv => render_csv(&curves),
-        Format::Table => render_table(&curves),
+        Format::Csv => wbv::report::transmissibility_csv(&curves)?,
+        Format::Table => wbv::report::transmissibility_table(&curves),
     };
     let out: OutPath = args.output;
     emit(out.as_deref(), &text)?;
@@ -152,111 +154,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .with_context(|| format!("writing plot {}", p.display()))?;
     }
     Ok(())
-}
-
-fn opt(v: Option<f64>, prec: usize) -> String {
-    v.map(|x| format!("{x:.prec$}"))
-        .unwrap_or_else(|| "-".into())
-}
-
-fn render_table(curves: &[Curve]) -> String {
-    let mut s = String::new();
-    for c in curves {
-        let _ = writeln!(
-            s,
-            "seat {}  mass {} kg  amplitude {} mm  friction {}  preload {:?}  method {:?}",
-            c.seat,
-            c.mass_kg,
-            c.amplitude_m * 1e3,
-            if c.friction { "on" } else { "off" },
-            c.preload,
-            c.method
-        );
-        let _ = writeln!(
-            s,
-            "{:>8} {:>10} {:>10} {:>8} {:>8}",
-            "freq_hz", "tr", "tr_m2", "impacts", "stuck"
-        );
-        for p in &c.points {
-            let _ = writeln!(
-                s,
-                "{:>8.2} {:>10.4} {:>10} {:>8} {:>8}",
-                p.freq_hz,
-                p.tr,
-                opt(p.tr_m2, 4),
-                p.impacts,
-                opt(p.stuck_fraction, 2)
-            );
-        }
-        let sm = &c.summary;
-        let bands: Vec<String> = sm
-            .attenuation_bands_hz
-            .iter()
-            .map(|b| format!("{:.2}-{:.2}", b[0], b[1]))
-            .collect();
-        let _ = writeln!(
-            s,
-            "resonance {:.2} Hz  peak {:.3}  cut-off {} Hz  attenuation bands [{}] Hz  end-stop impacts {}",
-            sm.resonance_hz,
-            sm.peak_tr,
-            opt(sm.cutoff_hz, 3),
-            bands.join(", "),
-            sm.endstop_impacts
-        );
-        if !sm.multivalued_hz.is_empty() {
-            let r: Vec<String> = sm
-                .multivalued_hz
-                .iter()
-                .map(|b| format!("{:.3}-{:.3}", b[0], b[1]))
-                .collect();
-            let _ = writeln!(
-                s,
-                "multi-valued (jump-up to jump-down) [{}] Hz",
-                r.join(", ")
-            );
-        }
-        if sm.endstop_impacts > 0 {
-            let _ = writeln!(
-                s,
-                "WARNING: the seat hits its end stops at this excitation ({} impacts in the measured cycles)",
-                sm.endstop_impacts
-            );
-        }
-        s.push('\n');
-    }
-    s
-}
-
-fn render_csv(curves: &[Curve]) -> String {
-    let mut s = String::from(
-        "seat,mass_kg,amplitude_m,friction,preload,method,freq_hz,tr,tr_m2,impacts,stuck_fraction\n",
-    );
-    for c in curves {
-        for p in &c.points {
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{},{},{},{},{},{}",
-                c.seat,
-                c.mass_kg,
-                c.amplitude_m,
-                c.friction,
-                match c.preload {
-                    Preload::Tuned => "tuned",
-                    Preload::Fixed => "fixed",
-                },
-                match c.method {
-                    Method::Numerical => "numerical",
-                    Method::Analytical => "analytical",
-                },
-                p.freq_hz,
-                p.tr,
-                p.tr_m2.map(|v| v.to_string()).unwrap_or_default(),
-                p.impacts,
-                p.stuck_fraction.map(|v| v.to_string()).unwrap_or_default()
-            );
-        }
-    }
-    s
 }
 
 #[cfg(test)]

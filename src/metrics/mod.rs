@@ -36,6 +36,16 @@ pub enum RunningMethod {
     Exponential,
 }
 
+impl RunningMethod {
+    /// The serde spelling: `linear`, `exponential`.
+    pub fn key(self) -> &'static str {
+        match self {
+            RunningMethod::Linear => "linear",
+            RunningMethod::Exponential => "exponential",
+        }
+    }
+}
+
 /// Streaming accumulator of every clause-6 metric for one axis.
 ///
 /// Feed it the unweighted and the frequency-weighted samples of each block

@@ -7,23 +7,20 @@
 //! it derives are for layout (axis ranges, decimation of the 1 s running
 //! r.m.s. to at most [`MAX_TRACE_POINTS`] points by keeping each bin's maximum).
 
-use super::{csv_field, fmt_hours, to_json};
-use crate::compare::{Comparison, SeatResult, STOCK_SEAT};
+use super::schema::{self, Column};
+use super::{findings, to_json};
+use crate::compare::{Comparison, SeatResult};
 use crate::error::{Error, Result};
-use crate::exposure::{WBV_EAV_A8_M_S2, WBV_EAV_VDV, WBV_ELV_A8_M_S2, WBV_ELV_VDV};
+use crate::exposure::Limits;
 use crate::output::atomic_write_bytes;
-use crate::seat::{Preload, SeatModel};
-use crate::sim::{transmissibility, Curve, Method, TABLE_A1_FREQS_HZ};
+use crate::signal::Axis;
+use crate::sim::Curve;
 use plotters::prelude::*;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
 /// Most points drawn per running-r.m.s. trace.
 pub const MAX_TRACE_POINTS: usize = 1500;
-/// Reference operator mass of the paper (Table 1), kg.
-pub const REFERENCE_MASS_KG: f64 = 81.9;
-/// Base amplitude of the report's transmissibility curves (paper Table A1), m.
-pub const CURVE_AMPLITUDE_M: f64 = 0.0025;
 
 fn perr<E: std::fmt::Display>(e: E) -> Error {
     Error::input(format!("chart: {e}"))
@@ -42,44 +39,40 @@ fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
         .map_err(perr)
 }
 
-/// The mass of `masses` closest to the paper's 81.9 kg.
-pub fn reference_mass(masses: &[f64]) -> f64 {
-    masses
-        .iter()
-        .copied()
-        .min_by(|a, b| {
-            (a - REFERENCE_MASS_KG)
-                .abs()
-                .partial_cmp(&(b - REFERENCE_MASS_KG).abs())
-                .unwrap_or(std::cmp::Ordering::Equal)
-        })
-        .unwrap_or(REFERENCE_MASS_KG)
-}
-
-/// Numerical transmissibility of each seat at the reference mass, 2.5 mm,
-/// the paper's Table A1 frequencies (with friction and end stops).
-///
-/// # Errors
-/// Simulation errors.
-pub fn transmissibility_curves(
-    seats: &[SeatModel],
-    masses: &[f64],
-    preload: Preload,
-) -> Result<Vec<Curve>> {
-    let m = reference_mass(masses);
-    seats
-        .iter()
-        .map(|s| {
-            transmissibility(
-                s,
-                m,
-                preload,
-                CURVE_AMPLITUDE_M,
-                &TABLE_A1_FREQS_HZ,
-                Method::Numerical,
-            )
-        })
-        .collect()
+/// An HTML table of `rows` through `cols`: one header cell per column
+/// (`header [unit]`, `data-key` = the CSV key), cells as in the text table,
+/// rows coloured by their status.
+pub fn html_table<R>(cols: &[Column<R>], rows: &[R]) -> String {
+    let mut h = String::from("<table class=\"data\"><tr>");
+    for c in cols {
+        let unit = if c.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" [{}]", esc(c.unit))
+        };
+        let _ = write!(h, "<th data-key=\"{}\">{}{unit}</th>", c.key, esc(c.header));
+    }
+    h.push_str("</tr>\n");
+    for r in rows {
+        let class = schema::row_status(cols, r).map(|s| s.key()).unwrap_or("");
+        let _ = write!(h, "<tr class=\"{class}\">");
+        for c in cols {
+            let cell = (c.value)(r);
+            let left = matches!(
+                cell,
+                schema::Cell::Text(_) | schema::Cell::Enum { .. } | schema::Cell::Status(_)
+            );
+            let _ = write!(
+                h,
+                "<td{}>{}</td>",
+                if left { " class=\"l\"" } else { "" },
+                esc(&cell.text())
+            );
+        }
+        h.push_str("</tr>\n");
+    }
+    h.push_str("</table>\n");
+    h
 }
 
 fn color(i: usize) -> RGBColor {
@@ -231,12 +224,12 @@ fn spectra_svg(c: &Comparison, mass: f64) -> Result<String> {
             })
             .unwrap_or_default()
     };
-    if let Some(z) = c.floor.axes.get("z") {
+    if let Some(z) = c.floor.axis(Axis::Z) {
         series.push(("floor z".into(), pts(z)));
     }
     for seat in &c.seats {
-        if let Some(r) = c.get(seat, mass) {
-            series.push((format!("{seat} seat top"), pts(&r.axes["z"])));
+        if let Some(z) = c.get(seat, mass).and_then(|r| r.axes.get(&Axis::Z)) {
+            series.push((format!("{seat} seat top"), pts(z)));
         }
     }
     let ymax = series
@@ -302,8 +295,7 @@ fn running_svg(c: &Comparison, mass: f64) -> Result<String> {
     let mut series: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
     if let Some(h) = c
         .floor
-        .axes
-        .get("z")
+        .axis(Axis::Z)
         .and_then(|r| r.running_rms_1s.as_ref())
     {
         series.push(("floor z".into(), decimate(h)));
@@ -311,7 +303,8 @@ fn running_svg(c: &Comparison, mass: f64) -> Result<String> {
     for seat in &c.seats {
         if let Some(h) = c
             .get(seat, mass)
-            .and_then(|r| r.axes["z"].running_rms_1s.as_ref())
+            .and_then(|r| r.axes.get(&Axis::Z))
+            .and_then(|z| z.running_rms_1s.as_ref())
         {
             series.push((format!("{seat} seat top"), decimate(h)));
         }
@@ -367,164 +360,82 @@ fn esc(s: &str) -> String {
         .replace('>', "&gt;")
 }
 
-/// Plain-language findings of a comparison (also used by `wbv demo`).
-pub fn summary_lines(c: &Comparison) -> Vec<String> {
-    let mut out = Vec::new();
-    let f = &c.floor.exposure;
-    out.push(format!(
-        "Without any seat (floor), the daily A(8) over {:.1} h is {:.2} m/s² ({} axis) and the daily VDV {:.1} m/s^1.75: {}.",
-        f.exposure_time_h,
-        f.a8,
-        super::axis_or_dash(f.a8_axis),
-        f.vdv,
-        f.status.label()
-    ));
-    for seat in &c.seats {
-        let rs: Vec<&SeatResult> = c.results.iter().filter(|r| &r.seat == seat).collect();
-        if rs.is_empty() {
-            continue;
-        }
-        let a8s: Vec<f64> = rs.iter().map(|r| r.a8).collect();
-        let (lo, hi) = (
-            a8s.iter().cloned().fold(f64::INFINITY, f64::min),
-            a8s.iter().cloned().fold(0.0, f64::max),
-        );
-        let above = rs
-            .iter()
-            .filter(|r| r.a8 >= WBV_EAV_A8_M_S2 || r.vdv >= WBV_EAV_VDV)
-            .count();
-        let seat_lo = rs
-            .iter()
-            .map(|r| r.seat_factor)
-            .fold(f64::INFINITY, f64::min);
-        let seat_hi = rs.iter().map(|r| r.seat_factor).fold(0.0, f64::max);
-        let mut line = format!(
-            "{seat}: A(8) {lo:.2}–{hi:.2} m/s² over {}–{} kg, SEAT {seat_lo:.2}–{seat_hi:.2}; {above} of {} masses at or above an action value.",
-            c.masses_kg.iter().cloned().fold(f64::INFINITY, f64::min),
-            c.masses_kg.iter().cloned().fold(0.0, f64::max),
-            rs.len()
-        );
-        if seat != STOCK_SEAT {
-            let ch: Vec<f64> = rs
-                .iter()
-                .filter_map(|r| r.change_vs_stock.map(|c| c.a8_pct))
-                .collect();
-            if !ch.is_empty() {
-                let mean = ch.iter().sum::<f64>() / ch.len() as f64;
-                let zc: Vec<f64> = rs
-                    .iter()
-                    .filter_map(|r| r.change_vs_stock.map(|c| c.aw_z_pct))
-                    .collect();
-                let zmean = zc.iter().sum::<f64>() / zc.len().max(1) as f64;
-                let _ = write!(
-                    line,
-                    " Against the stock seat its seat-top a_wz changes by {zmean:+.0} % and its daily A(8) by {mean:+.0} % on average."
-                );
-            }
-        }
-        let impacts: u64 = rs.iter().map(|r| r.endstop_impacts).sum();
-        if impacts > 0 {
-            let worst = rs
-                .iter()
-                .max_by_key(|r| r.endstop_impacts)
-                .map(|r| r.mass_kg)
-                .unwrap_or(0.0);
-            let hours = c.floor.input.duration_s / 3600.0 * rs.len() as f64;
-            let per_hour = impacts as f64 / hours.max(1e-9);
-            let plural = if impacts == 1 { "impact" } else { "impacts" };
-            if per_hour >= 60.0 {
-                let _ = write!(
-                    line,
-                    " It hits its end stops repeatedly ({impacts} {plural} over the masses, {per_hour:.0} per hour, most at {worst} kg): the travel is used up, and the shocks raise VDV and the crest factor."
-                );
-            } else {
-                let _ = write!(
-                    line,
-                    " It touches its end stops occasionally ({impacts} {plural} over the masses in {:.0} s each, most at {worst} kg).",
-                    c.floor.input.duration_s
-                );
-            }
-        }
-        let horiz = rs.iter().filter(|r| r.horizontal_dominates).count();
-        if horiz > 0 {
-            let _ = write!(
-                line,
-                " For {horiz} masses a horizontal axis (1.4 a_wx or 1.4 a_wy) sets A(8): a vertical cushion cannot lower that daily value."
-            );
-        }
-        if c.preload == Preload::Fixed && rs.len() > 1 {
-            let _ = write!(
-                line,
-                " With the preload fixed at the 81.9 kg setting, masses away from 81.9 kg sit off the low-stiffness point."
-            );
-        }
-        out.push(line);
+/// Write CSV records (quoted by the `csv` crate) into a string.
+fn csv_records(rows: impl IntoIterator<Item = Vec<String>>) -> Result<String> {
+    let mut w = ::csv::WriterBuilder::new()
+        .terminator(::csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new());
+    for r in rows {
+        w.write_record(&r)
+            .map_err(|e| Error::input(format!("writing CSV: {e}")))?;
     }
-    out
+    let b = w
+        .into_inner()
+        .map_err(|e| Error::input(format!("writing CSV: {e}")))?;
+    String::from_utf8(b).map_err(|e| Error::input(format!("writing CSV: {e}")))
 }
 
-fn spectra_csv(c: &Comparison) -> String {
-    let mut s = String::from("signal,mass_kg,band_hz,exact_hz,rms,weighted_rms\n");
-    let mut row = |name: &str, m: &str, r: &crate::analysis::AxisResult| {
+/// The z axis of the floor and of every result, with their labels.
+fn z_signals(c: &Comparison) -> Vec<(String, String, &crate::analysis::AxisResult)> {
+    let mut v = Vec::new();
+    if let Some(z) = c.floor.axis(Axis::Z) {
+        v.push(("floor z".to_string(), String::new(), z));
+    }
+    for r in &c.results {
+        if let Some(z) = r.axes.get(&Axis::Z) {
+            v.push((r.seat.clone(), r.mass_kg.to_string(), z));
+        }
+    }
+    v
+}
+
+fn spectra_rows(c: &Comparison, prefix: &[String]) -> Vec<Vec<String>> {
+    let mut rows = Vec::new();
+    for (name, m, r) in z_signals(c) {
         if let Some(sp) = &r.spectrum {
             for b in &sp.bands {
-                let _ = writeln!(
-                    s,
-                    "{},{m},{},{},{},{}",
-                    csv_field(name),
-                    b.nominal_hz,
-                    b.exact_hz,
-                    b.rms,
-                    b.weighted_rms
-                );
+                let mut row = prefix.to_vec();
+                row.extend([
+                    name.clone(),
+                    m.clone(),
+                    b.nominal_hz.to_string(),
+                    b.exact_hz.to_string(),
+                    b.rms.to_string(),
+                    b.weighted_rms.to_string(),
+                ]);
+                rows.push(row);
             }
         }
-    };
-    if let Some(z) = c.floor.axes.get("z") {
-        row("floor z", "", z);
     }
-    for r in &c.results {
-        row(&r.seat, &r.mass_kg.to_string(), &r.axes["z"]);
-    }
-    s
+    rows
 }
 
-fn running_csv(c: &Comparison) -> String {
-    let mut s = String::from("signal,mass_kg,time_s,running_rms_1s\n");
-    let mut row = |name: &str, m: &str, h: &Option<Vec<f32>>| {
-        if let Some(h) = h {
+fn running_rows(c: &Comparison, prefix: &[String]) -> Vec<Vec<String>> {
+    let mut rows = Vec::new();
+    for (name, m, r) in z_signals(c) {
+        if let Some(h) = &r.running_rms_1s {
             for (i, v) in h.iter().enumerate() {
-                let _ = writeln!(s, "{},{m},{},{}", csv_field(name), i + 1, v);
+                let mut row = prefix.to_vec();
+                row.extend([name.clone(), m.clone(), (i + 1).to_string(), v.to_string()]);
+                rows.push(row);
             }
         }
-    };
-    if let Some(z) = c.floor.axes.get("z") {
-        row("floor z", "", &z.running_rms_1s);
     }
-    for r in &c.results {
-        row(&r.seat, &r.mass_kg.to_string(), &r.axes["z"].running_rms_1s);
-    }
-    s
+    rows
 }
 
-fn curves_csv(curves: &[Curve]) -> String {
-    let mut s = String::from("seat,mass_kg,amplitude_m,freq_hz,tr,tr_m2,impacts\n");
-    for c in curves {
-        for p in &c.points {
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{},{}",
-                csv_field(&c.seat),
-                c.mass_kg,
-                c.amplitude_m,
-                p.freq_hz,
-                p.tr,
-                p.tr_m2.map(|v| v.to_string()).unwrap_or_default(),
-                p.impacts
-            );
-        }
-    }
-    s
+const SPECTRA_HEADER: [&str; 6] = [
+    "signal",
+    "mass_kg",
+    "band_hz",
+    "exact_hz",
+    "rms",
+    "weighted_rms",
+];
+const RUNNING_HEADER: [&str; 4] = ["signal", "mass_kg", "time_s", "running_rms_1s"];
+
+fn header(prefix: &[&str], cols: &[&str]) -> Vec<String> {
+    prefix.iter().chain(cols).map(|s| s.to_string()).collect()
 }
 
 /// Names of the charts in the report, in order (tests check each is drawn).
@@ -548,92 +459,74 @@ fn page_head(title: &str) -> String {
     format!("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{t}</title>\n{STYLE}\n</head><body>\n<h1>{t}</h1>\n", t = esc(title))
 }
 
-fn status_class(s: crate::exposure::Status) -> String {
-    serde_json::to_value(s)
-        .ok()
-        .and_then(|v| v.as_str().map(String::from))
-        .unwrap_or_default()
-}
-
-/// The results table, charts and findings of one comparison; chart ids get `prefix`.
+/// The results table, charts and findings of one comparison; chart ids get
+/// `prefix`. The EAV/ELV lines are the limits stored in the results.
 ///
 /// # Errors
 /// Chart backend errors.
-pub fn comparison_section(c: &Comparison, curves: &[Curve], prefix: &str) -> Result<String> {
-    let mass = reference_mass(&c.masses_kg);
+pub fn comparison_section(c: &Comparison, prefix: &str) -> Result<String> {
+    let mass = c.chart_mass_kg;
+    let l: Limits = c.floor.exposure.limits;
     let a8 = bars_svg(
         c,
         "Daily A(8) per seat option and operator mass",
         "A(8) (m/s^2)",
         &|r| r.a8,
-        WBV_EAV_A8_M_S2,
-        WBV_ELV_A8_M_S2,
+        l.eav_a8,
+        l.elv_a8,
     )?;
     let vdv = bars_svg(
         c,
         "Daily VDV per seat option and operator mass",
         "VDV (m/s^1.75)",
         &|r| r.vdv,
-        WBV_EAV_VDV,
-        WBV_ELV_VDV,
+        l.eav_vdv,
+        l.elv_vdv,
     )?;
     let spectra = spectra_svg(c, mass)?;
     let running = running_svg(c, mass)?;
-    let tr = if curves.is_empty() {
-        String::from("<p>no transmissibility curves</p>")
-    } else {
-        crate::sim::plot::curves_svg(
-            curves,
-            &format!("Transmissibility at {mass} kg, 2.5 mm (numerical, friction and end stops)"),
-        )?
+    let tr = match c.transmissibility.first() {
+        None => String::from("<p>no transmissibility curves</p>"),
+        Some(first) => crate::sim::plot::curves_svg(
+            &c.transmissibility,
+            &format!(
+                "Transmissibility at {} kg, {} mm (numerical, friction and end stops)",
+                first.mass_kg,
+                first.amplitude_m * 1e3
+            ),
+        )?,
     };
     let mut h = String::new();
     let _ = writeln!(
         h,
-        "<p class=\"note\">Input: {} — {:.0} s at {} Hz, exposure {:.2} h, preload {:?}.</p>\n<h3>Findings</h3><ul>",
+        "<p class=\"note\">Input: {} — {:.0} s at {} Hz, exposure {:.2} h, preload {}, baseline {}.</p>\n<h3>Findings</h3><ul>",
         esc(&c.floor.input.path),
         c.floor.input.duration_s,
         c.floor.input.sample_rate_hz,
         c.floor.exposure.exposure_time_h,
-        c.preload
+        c.preload,
+        esc(c.baseline.as_deref().unwrap_or("none"))
     );
-    for l in summary_lines(c) {
+    for l in findings(c) {
         let _ = writeln!(h, "<li>{}</li>", esc(&l));
     }
     for n in &c.notes {
         let _ = writeln!(h, "<li class=\"note\">{}</li>", esc(&n.to_string()));
     }
-    h.push_str("</ul>\n<table><tr><th>seat</th><th>mass kg</th><th>SEAT</th><th>a<sub>wz</sub></th><th>VDV<sub>z</sub></th><th>MTVV<sub>z</sub></th><th>CF</th><th>A(8)</th><th>axis</th><th>VDV</th><th>status</th><th>to EAV</th><th>impacts</th><th>ΔA(8) vs stock</th></tr>\n");
-    for r in &c.results {
-        let z = &r.axes["z"].metrics;
-        let _ = writeln!(
-            h,
-            "<tr class=\"{}\"><td class=\"l\">{}</td><td>{}</td><td>{:.2}</td><td>{:.3}</td><td>{:.2}</td><td>{:.3}</td><td>{:.1}</td><td>{:.3}</td><td>{}</td><td>{:.2}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-            status_class(r.status),
-            esc(&r.seat),
-            r.mass_kg,
-            r.seat_factor,
-            z.aw,
-            z.vdv,
-            z.mtvv,
-            z.crest_factor,
-            r.a8,
-            super::axis_or_dash(r.a8_axis),
-            r.vdv,
-            r.status.label(),
-            fmt_hours(r.time_to_eav_h.a8),
-            r.endstop_impacts,
-            r.change_vs_stock.map(|c| format!("{:+.0} %", c.a8_pct)).unwrap_or_else(|| "-".into()),
-        );
-    }
-    h.push_str("</table>\n");
-    for (id, cap, svg) in [
-        (CHARTS[0], "A(8) per option and mass, with the EAV (0.5) and ELV (1.15 m/s²) of 2002/44/EC.", &a8),
-        (CHARTS[1], "VDV per option and mass, with the EAV (9.1) and ELV (21 m/s^1.75).", &vdv),
-        (CHARTS[2], "Seat-top vs floor Wk-weighted 1/3-octave spectra (ISO 2631-1 band method).", &spectra),
-        (CHARTS[3], "1 s running r.m.s. (ISO 2631-1 eq. (2)) of floor and seat top; each point is the maximum of its bin.", &running),
-        (CHARTS[4], "Transmissibility of each seat option (paper Table A1 frequencies, 2.5 mm).", &tr),
-    ] {
+    h.push_str("</ul>\n");
+    h.push_str(&html_table(&super::compare::table_columns(), &c.results));
+    let caps = [
+        format!("A(8) per option and mass, with the EAV ({}) and ELV ({} m/s²) in force.", l.eav_a8, l.elv_a8),
+        format!("VDV per option and mass, with the EAV ({}) and ELV ({} m/s^1.75).", l.eav_vdv, l.elv_vdv),
+        format!("Seat-top vs floor Wk-weighted 1/3-octave spectra at {mass} kg (ISO 2631-1 band method)."),
+        format!("1 s running r.m.s. (ISO 2631-1 eq. (2)) of floor and seat top at {mass} kg; each point is the maximum of its bin."),
+        "Transmissibility of each seat option (paper Table A1 frequencies, 2.5 mm).".to_string(),
+    ];
+    for ((id, cap), svg) in CHARTS
+        .iter()
+        .zip(&caps)
+        .zip([&a8, &vdv, &spectra, &running, &tr])
+    {
         let _ = writeln!(h, "<figure class=\"chart\" id=\"{prefix}{id}\">{svg}<figcaption class=\"note\">{}</figcaption></figure>", esc(cap));
     }
     Ok(h)
@@ -650,11 +543,11 @@ fn data_links(extra: &str) -> String {
 ///
 /// # Errors
 /// Chart backend errors.
-pub fn render_html(c: &Comparison, curves: &[Curve], title: &str) -> Result<String> {
+pub fn render_html(c: &Comparison, title: &str) -> Result<String> {
     let mut h = page_head(title);
     h.push_str(&data_links(""));
     h.push_str("<h2>Results</h2>\n");
-    h.push_str(&comparison_section(c, curves, "")?);
+    h.push_str(&comparison_section(c, "")?);
     h.push_str("</body></html>\n");
     Ok(h)
 }
@@ -664,19 +557,25 @@ pub fn render_html(c: &Comparison, curves: &[Curve], title: &str) -> Result<Stri
 ///
 /// # Errors
 /// [`Error::Io`] for directory or file errors; chart errors.
-pub fn write_report(dir: &Path, c: &Comparison, curves: &[Curve], title: &str) -> Result<PathBuf> {
+pub fn write_report(dir: &Path, c: &Comparison, title: &str) -> Result<PathBuf> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    let html = render_html(c, curves, title)?;
+    let html = render_html(c, title)?;
     atomic_write_bytes(
         &dir.join("results.json"),
-        to_json(&serde_json::json!({"comparison": c, "transmissibility": curves}))?.as_bytes(),
+        to_json(&serde_json::json!({"comparison": c, "transmissibility": c.transmissibility}))?
+            .as_bytes(),
     )?;
-    atomic_write_bytes(&dir.join("results.csv"), super::compare_csv(c).as_bytes())?;
-    atomic_write_bytes(&dir.join("spectra.csv"), spectra_csv(c).as_bytes())?;
-    atomic_write_bytes(&dir.join("running_rms.csv"), running_csv(c).as_bytes())?;
+    atomic_write_bytes(&dir.join("results.csv"), super::compare_csv(c)?.as_bytes())?;
+    let spectra = std::iter::once(header(&[], &SPECTRA_HEADER)).chain(spectra_rows(c, &[]));
+    atomic_write_bytes(&dir.join("spectra.csv"), csv_records(spectra)?.as_bytes())?;
+    let running = std::iter::once(header(&[], &RUNNING_HEADER)).chain(running_rows(c, &[]));
+    atomic_write_bytes(
+        &dir.join("running_rms.csv"),
+        csv_records(running)?.as_bytes(),
+    )?;
     atomic_write_bytes(
         &dir.join("transmissibility.csv"),
-        curves_csv(curves).as_bytes(),
+        super::transmissibility_csv(&c.transmissibility)?.as_bytes(),
     )?;
     let index = dir.join("index.html");
     atomic_write_bytes(&index, html.as_bytes())?;
@@ -690,54 +589,27 @@ pub const FLEET_CHARTS: [&str; 2] = ["fleet-a8", "fleet-vdv"];
 ///
 /// # Errors
 /// Chart backend errors.
-pub fn render_fleet_html(
-    f: &crate::fleet::FleetResult,
-    curves: &[Curve],
-    title: &str,
-) -> Result<String> {
+pub fn render_fleet_html(f: &crate::fleet::FleetResult, title: &str) -> Result<String> {
     let mut h = page_head(title);
     h.push_str(&data_links(
         "<a href=\"operators.csv\">operators.csv</a>, <a href=\"summary.csv\">summary.csv</a>, ",
     ));
-    let _ = writeln!(h, "<p class=\"note\">Fleet file: {}. Daily values combine the tasks per axis, then take the highest axis: {}.</p>", esc(&f.source), esc(&f.combination_rule));
-    h.push_str("<h2>Fleet summary</h2>\n<table><tr><th>rank</th><th>seat option</th><th>operators</th><th>at/above EAV</th><th>at/above ELV</th><th>mean A(8)</th><th>mean ΔA(8) vs stock</th></tr>\n");
-    let mut summary: Vec<&crate::fleet::OptionSummary> = f.summary.iter().collect();
-    summary.sort_by_key(|s| s.rank);
-    for s in &summary {
-        let _ = writeln!(
-            h,
-            "<tr><td>{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.3}</td><td>{}</td></tr>",
-            s.rank,
-            esc(&s.seat),
-            s.operators,
-            s.at_or_above_eav,
-            s.at_or_above_elv,
-            s.mean_a8,
-            s.mean_a8_change_pct.map(|v| format!("{v:+.1} %")).unwrap_or_else(|| "-".into())
-        );
-    }
-    h.push_str("</table>\n<h2>Operators</h2>\n<table><tr><th>operator</th><th>kg</th><th>machine</th><th>seat option</th><th>A(8)</th><th>axis</th><th>VDV</th><th>axis</th><th>status</th><th>ΔA(8)</th><th>impacts</th></tr>\n");
-    for o in &f.operators {
-        for d in &o.options {
-            let _ = writeln!(
-                h,
-                "<tr class=\"{}\"><td class=\"l\">{}</td><td>{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{:.3}</td><td>{}</td><td>{:.2}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-                status_class(d.status),
-                esc(&o.operator),
-                o.mass_kg,
-                esc(&o.machine),
-                esc(&d.seat),
-                d.a8,
-                super::axis_or_dash(d.a8_axis),
-                d.vdv,
-                super::axis_or_dash(d.vdv_axis),
-                d.status.label(),
-                d.a8_change_pct.map(|v| format!("{v:+.0} %")).unwrap_or_else(|| "-".into()),
-                d.endstop_impacts
-            );
-        }
-    }
-    h.push_str("</table>\n");
+    let _ = writeln!(h, "<p class=\"note\">Fleet file: {}. Daily values combine the tasks per axis, then take the highest axis: {}. Changes against: {}.</p>", esc(&f.source), esc(&f.combination_rule), esc(f.baseline.as_deref().unwrap_or("no baseline")));
+    h.push_str("<h2>Fleet summary</h2>\n");
+    h.push_str(&html_table(
+        &schema::fleet_summary(),
+        &super::fleet::ranked(f),
+    ));
+    let _ = writeln!(
+        h,
+        "<p class=\"note\">Ranking rule: {}.</p>",
+        esc(&f.ranking_rule)
+    );
+    h.push_str("<h2>Operators</h2>\n");
+    h.push_str(&html_table(
+        &schema::fleet_operators(),
+        &schema::operator_rows(f),
+    ));
     let groups: Vec<String> = f
         .operators
         .iter()
@@ -755,6 +627,12 @@ pub fn render_fleet_html(
             })
             .collect()
     };
+    let l: Limits = f
+        .operators
+        .first()
+        .and_then(|o| o.options.first())
+        .map(|d| d.daily.exposure.limits)
+        .unwrap_or_default();
     let a8 = grouped_bars_svg(
         "Daily A(8) per operator and seat option",
         "operator",
@@ -762,8 +640,8 @@ pub fn render_fleet_html(
         &groups,
         &seats,
         &val(&|d| d.a8),
-        WBV_EAV_A8_M_S2,
-        WBV_ELV_A8_M_S2,
+        l.eav_a8,
+        l.elv_a8,
     )?;
     let vdv = grouped_bars_svg(
         "Daily VDV per operator and seat option",
@@ -772,8 +650,8 @@ pub fn render_fleet_html(
         &groups,
         &seats,
         &val(&|d| d.vdv),
-        WBV_EAV_VDV,
-        WBV_ELV_VDV,
+        l.eav_vdv,
+        l.elv_vdv,
     )?;
     let _ = writeln!(h, "<figure class=\"chart\" id=\"{}\">{a8}<figcaption class=\"note\">Daily A(8) over the shift's tasks, with the EAV and ELV.</figcaption></figure>", FLEET_CHARTS[0]);
     let _ = writeln!(h, "<figure class=\"chart\" id=\"{}\">{vdv}<figcaption class=\"note\">Daily VDV over the shift's tasks, with the EAV and ELV.</figcaption></figure>", FLEET_CHARTS[1]);
@@ -786,29 +664,11 @@ pub fn render_fleet_html(
                 esc(&t.name),
                 t.hours
             );
-            h.push_str(&comparison_section(
-                &t.comparison,
-                curves,
-                &format!("m{mi}t{ti}-"),
-            )?);
+            h.push_str(&comparison_section(&t.comparison, &format!("m{mi}t{ti}-"))?);
         }
     }
     h.push_str("</body></html>\n");
     Ok(h)
-}
-
-fn prefixed(prefix: &str, csv: &str, header_prefix: &str, first: bool) -> String {
-    let mut out = String::new();
-    for (i, line) in csv.lines().enumerate() {
-        if i == 0 {
-            if first {
-                let _ = writeln!(out, "{header_prefix}{line}");
-            }
-        } else {
-            let _ = writeln!(out, "{prefix}{line}");
-        }
-    }
-    out
 }
 
 /// Write the fleet report into `dir`; returns the path of `index.html`.
@@ -818,69 +678,53 @@ fn prefixed(prefix: &str, csv: &str, header_prefix: &str, first: bool) -> String
 pub fn write_fleet_report(
     dir: &Path,
     f: &crate::fleet::FleetResult,
-    curves: &[Curve],
     title: &str,
 ) -> Result<PathBuf> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    let html = render_fleet_html(f, curves, title)?;
-    let (mut results, mut spectra, mut running) = (String::new(), String::new(), String::new());
-    let mut first = true;
+    let html = render_fleet_html(f, title)?;
+    let pre = ["machine", "task"];
+    let cols = schema::seat_results();
+    let mut results_rows = Vec::new();
+    let mut spectra = vec![header(&pre, &SPECTRA_HEADER)];
+    let mut running = vec![header(&pre, &RUNNING_HEADER)];
+    let mut curves: Vec<&Curve> = Vec::new();
     for m in &f.machines {
         for t in &m.tasks {
-            let p = format!("{},{},", csv_field(&m.name), csv_field(&t.name));
-            results.push_str(&prefixed(
-                &p,
-                &super::compare_csv(&t.comparison),
-                "machine,task,",
-                first,
-            ));
-            spectra.push_str(&prefixed(
-                &p,
-                &spectra_csv(&t.comparison),
-                "machine,task,",
-                first,
-            ));
-            running.push_str(&prefixed(
-                &p,
-                &running_csv(&t.comparison),
-                "machine,task,",
-                first,
-            ));
-            first = false;
+            let p = vec![m.name.clone(), t.name.clone()];
+            results_rows.extend(t.comparison.results.iter().map(|r| (p.clone(), r)));
+            spectra.extend(spectra_rows(&t.comparison, &p));
+            running.extend(running_rows(&t.comparison, &p));
+            for c in &t.comparison.transmissibility {
+                if !curves.contains(&c) {
+                    curves.push(c);
+                }
+            }
         }
     }
-    let ops = super::fleet_operators_csv(f);
-    let mut sum = String::from(
-        "rank,seat,operators,at_or_above_eav,at_or_above_elv,mean_a8,mean_a8_change_pct\n",
-    );
-    for s in &f.summary {
-        let _ = writeln!(
-            sum,
-            "{},{},{},{},{},{},{}",
-            s.rank,
-            csv_field(&s.seat),
-            s.operators,
-            s.at_or_above_eav,
-            s.at_or_above_elv,
-            s.mean_a8,
-            s.mean_a8_change_pct
-                .map(|v| v.to_string())
-                .unwrap_or_default()
-        );
-    }
+    let curves: Vec<Curve> = curves.into_iter().cloned().collect();
+    let results = super::csv::csv_prefixed(&pre, &cols, results_rows, true)?;
     atomic_write_bytes(
         &dir.join("results.json"),
         to_json(&serde_json::json!({"fleet": f, "transmissibility": curves}))?.as_bytes(),
     )?;
     atomic_write_bytes(&dir.join("results.csv"), results.as_bytes())?;
-    atomic_write_bytes(&dir.join("spectra.csv"), spectra.as_bytes())?;
-    atomic_write_bytes(&dir.join("running_rms.csv"), running.as_bytes())?;
+    atomic_write_bytes(&dir.join("spectra.csv"), csv_records(spectra)?.as_bytes())?;
+    atomic_write_bytes(
+        &dir.join("running_rms.csv"),
+        csv_records(running)?.as_bytes(),
+    )?;
     atomic_write_bytes(
         &dir.join("transmissibility.csv"),
-        curves_csv(curves).as_bytes(),
+        super::transmissibility_csv(&curves)?.as_bytes(),
     )?;
-    atomic_write_bytes(&dir.join("operators.csv"), ops.as_bytes())?;
-    atomic_write_bytes(&dir.join("summary.csv"), sum.as_bytes())?;
+    atomic_write_bytes(
+        &dir.join("operators.csv"),
+        super::fleet_operators_csv(f)?.as_bytes(),
+    )?;
+    atomic_write_bytes(
+        &dir.join("summary.csv"),
+        super::fleet_summary_csv(f)?.as_bytes(),
+    )?;
     let index = dir.join("index.html");
     atomic_write_bytes(&index, html.as_bytes())?;
     Ok(index)

@@ -1,11 +1,30 @@
-//! Renderers: turn result structs into text (table, CSV, JSON). Renderers only
-//! read results; they compute nothing but formatting.
+//! Renderers: turn result structs into text (table, CSV, JSON, HTML).
+//! Renderers only read results; they compute nothing but formatting (and
+//! layout: chart ranges, decimation).
+//!
+//! Every table is described once by a column schema ([`schema`]); the text
+//! table ([`text`]), CSV ([`csv`]) and HTML ([`html`]) renderers walk the same
+//! columns. A new output format is one new file that does the same.
+
+pub mod compare;
+pub mod csv;
+pub mod daily;
+pub mod fleet;
+pub mod html;
+pub mod schema;
+pub mod text;
+pub mod transmissibility;
+
+pub use compare::{compare_csv, compare_table, findings};
+pub use daily::{daily_csv, daily_table};
+pub use fleet::{fleet_operators_csv, fleet_summary_csv, fleet_table};
+pub use transmissibility::{transmissibility_csv, transmissibility_table};
 
 use crate::analysis::Analysis;
 use crate::exposure::Exposure;
 use std::fmt::Write;
 
-/// Format an optional number of hours.
+/// Format an optional number of hours (for sentences; tables use [`schema::Cell::hours`]).
 pub fn fmt_hours(h: Option<f64>) -> String {
     match h {
         None => "never".into(),
@@ -26,15 +45,6 @@ pub fn to_json<T: serde::Serialize>(v: &T) -> crate::Result<String> {
         .map_err(|e| crate::Error::input(format!("serialising JSON: {e}")))?;
     s.push('\n');
     Ok(s)
-}
-
-/// Quote a CSV field when needed.
-pub fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
 }
 
 /// Human-readable exposure block (shared by `analyze`, `daily`, `compare`).
@@ -82,36 +92,21 @@ pub fn analysis_table(a: &Analysis) -> String {
     let i = &a.input;
     let _ = writeln!(
         s,
-        "{}: {} samples at {} Hz ({:.1} s); weighting by {:?}, running r.m.s. {:?} tau = {} s",
-        i.path, i.samples, i.sample_rate_hz, i.duration_s, a.method, a.running_rms, a.tau_s
+        "{}: {} samples at {} Hz ({:.1} s); weighting by {}, running r.m.s. {} tau = {} s",
+        i.path,
+        i.samples,
+        i.sample_rate_hz,
+        i.duration_s,
+        a.method.key(),
+        a.running_rms.key(),
+        a.tau_s
     );
     for n in &i.notes {
         let _ = writeln!(s, "  note: {n}");
     }
-    let _ = writeln!(
-        s,
-        "\n{:<4} {:<4} {:>4} {:>9} {:>9} {:>9} {:>7} {:>9} {:>9} {:>9} {:>8} {:>8}",
-        "axis", "W", "k", "a_w", "VDV", "MTVV", "CF", "peak", "rms", "eVDV", "MTVV/aw", "VDVrat"
-    );
-    for (axis, r) in &a.axes {
-        let m = &r.metrics;
-        let _ = writeln!(
-            s,
-            "{:<4} {:<4} {:>4} {:>9.4} {:>9.4} {:>9.4} {:>7.2} {:>9.4} {:>9.4} {:>9.4} {:>8.2} {:>8.2}",
-            axis,
-            r.weighting,
-            r.k,
-            m.aw,
-            m.vdv,
-            m.mtvv,
-            m.crest_factor,
-            m.peak,
-            m.unweighted_rms,
-            m.evdv,
-            m.mtvv_ratio,
-            m.vdv_ratio
-        );
-    }
+    s.push('\n');
+    let cols = schema::axis_metrics();
+    s.push_str(&text::table(&cols[1..], &schema::axis_rows(a)));
     let _ = writeln!(
         s,
         "units: a_w, MTVV, peak, rms in m/s^2; VDV, eVDV in m/s^1.75; CF = weighted peak / a_w"
@@ -154,199 +149,11 @@ pub fn analysis_table(a: &Analysis) -> String {
     s
 }
 
-/// `wbv analyze --format csv`: one row per axis, then one `daily` row.
-pub fn analysis_csv(a: &Analysis) -> String {
-    let mut s = String::from(
-        "input,axis,weighting,k,aw,vdv,mtvv,crest_factor,peak,unweighted_rms,evdv,mtvv_ratio,vdv_ratio,a8,vdv_exposure,status\n",
-    );
-    let path = csv_field(&a.input.path);
-    for (axis, r) in &a.axes {
-        let m = &r.metrics;
-        let idx = axis.index();
-        let _ = writeln!(
-            s,
-            "{path},{axis},{},{},{},{},{},{},{},{},{},{},{},{},{},",
-            r.weighting,
-            r.k,
-            m.aw,
-            m.vdv,
-            m.mtvv,
-            m.crest_factor,
-            m.peak,
-            m.unweighted_rms,
-            m.evdv,
-            m.mtvv_ratio,
-            m.vdv_ratio,
-            a.exposure.a8_per_axis[idx].unwrap_or(f64::NAN),
-            a.exposure.vdv_per_axis[idx].unwrap_or(f64::NAN),
-        );
-    }
-    let e = &a.exposure;
-    let _ = writeln!(
-        s,
-        "{path},daily:{}/{},,,,,,,,,,,,{},{},{}",
-        axis_or_dash(e.a8_axis),
-        axis_or_dash(e.vdv_axis),
-        e.a8,
-        e.vdv,
-        e.status.key()
-    );
-    s
-}
-
-pub mod html;
-
-use crate::compare::Comparison;
-
-fn pct(v: Option<f64>) -> String {
-    v.map(|v| format!("{v:+.0}%")).unwrap_or_else(|| "-".into())
-}
-
-/// `wbv compare --format table`.
-pub fn compare_table(c: &Comparison) -> String {
-    let mut s = String::new();
-    let f = &c.floor;
-    let _ = writeln!(
-        s,
-        "floor: {} ({:.0} s at {} Hz); exposure {:.2} h",
-        f.input.path, f.input.duration_s, f.input.sample_rate_hz, f.exposure.exposure_time_h
-    );
-    let fz = f.axes.get("z").map(|r| r.metrics.aw).unwrap_or(f64::NAN);
-    let _ = writeln!(
-        s,
-        "floor a_w x/y/z: {} / {} / {:.3} m/s^2; floor A(8) {:.3} ({}), VDV {:.2} ({}) [{}]\n",
-        f.axes
-            .get("x")
-            .map(|r| format!("{:.3}", r.metrics.aw))
-            .unwrap_or("-".into()),
-        f.axes
-            .get("y")
-            .map(|r| format!("{:.3}", r.metrics.aw))
-            .unwrap_or("-".into()),
-        fz,
-        f.exposure.a8,
-        axis_or_dash(f.exposure.a8_axis),
-        f.exposure.vdv,
-        axis_or_dash(f.exposure.vdv_axis),
-        f.exposure.status.label()
-    );
-    let _ = writeln!(
-        s,
-        "{:<12} {:>6} {:>6} {:>7} {:>7} {:>7} {:>5} {:>8} {:>8} {:>10} {:>9} {:>7} {:>7} {:>7}",
-        "seat",
-        "kg",
-        "SEAT",
-        "a_wz",
-        "VDVz",
-        "MTVVz",
-        "CF",
-        "A(8)",
-        "VDV",
-        "status",
-        "to EAV",
-        "impacts",
-        "dA(8)",
-        "dVDV"
-    );
-    for r in &c.results {
-        let z = &r.axes["z"].metrics;
-        let _ = writeln!(
-            s,
-            "{:<12} {:>6.1} {:>6.2} {:>7.3} {:>7.2} {:>7.3} {:>5.1} {:>6.3} {} {:>6.2} {} {:>10} {:>9} {:>7} {:>7} {:>7}",
-            r.seat,
-            r.mass_kg,
-            r.seat_factor,
-            z.aw,
-            z.vdv,
-            z.mtvv,
-            z.crest_factor,
-            r.a8,
-            axis_or_dash(r.a8_axis),
-            r.vdv,
-            axis_or_dash(r.vdv_axis),
-            r.status.label(),
-            fmt_hours(r.time_to_eav_h.a8),
-            r.endstop_impacts,
-            pct(r.change_vs_stock.map(|c| c.a8_pct)),
-            pct(r.change_vs_stock.map(|c| c.vdv_pct)),
-        );
-    }
-    s.push('\n');
-    for n in &c.notes {
-        let _ = writeln!(s, "note: {n}");
-    }
-    if c.results.iter().any(|r| r.horizontal_dominates) {
-        let _ = writeln!(
-            s,
-            "note: where A(8) axis is x or y, a vertical cushion cannot lower the daily A(8) (it is max(1.4 a_wx, 1.4 a_wy, a_wz))"
-        );
-    }
-    let _ = writeln!(
-        s,
-        "units: a_w, MTVV, A(8) m/s^2; VDV m/s^1.75; SEAT = seat a_wz / floor a_wz; dA(8), dVDV vs {} at the same mass",
-        crate::compare::STOCK_SEAT
-    );
-    s
-}
-
-/// `wbv compare --format csv`: one row per seat x mass.
-pub fn compare_csv(c: &Comparison) -> String {
-    let mut s = String::from(
-        "seat,mass_kg,preload,seat_factor,vdv_ratio,aw_z,vdv_z,mtvv_z,crest_factor_z,a8,a8_axis,vdv,vdv_axis,status,time_to_eav_a8_h,time_to_elv_a8_h,time_to_eav_vdv_h,time_to_elv_vdv_h,endstop_impacts,a8_change_pct,vdv_change_pct\n",
-    );
-    let o = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
-    for r in &c.results {
-        let z = &r.axes["z"].metrics;
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            csv_field(&r.seat),
-            r.mass_kg,
-            r.preload.key(),
-            r.seat_factor,
-            r.vdv_ratio,
-            z.aw,
-            z.vdv,
-            z.mtvv,
-            z.crest_factor,
-            r.a8,
-            axis_or_dash(r.a8_axis),
-            r.vdv,
-            axis_or_dash(r.vdv_axis),
-            r.status.key(),
-            o(r.time_to_eav_h.a8),
-            o(r.time_to_elv_h.a8),
-            o(r.time_to_eav_h.vdv),
-            o(r.time_to_elv_h.vdv),
-            r.endstop_impacts,
-            o(r.change_vs_stock.map(|c| c.a8_pct)),
-            o(r.change_vs_stock.map(|c| c.vdv_pct)),
-        );
-    }
-    s
-}
-
-/// One row per operator x seat option of a fleet (`wbv fleet --format csv`, `operators.csv`).
-pub fn fleet_operators_csv(f: &crate::fleet::FleetResult) -> String {
-    let mut s = String::from("operator,mass_kg,machine,seat,a8,a8_axis,vdv,vdv_axis,status,a8_change_pct,endstop_impacts\n");
-    for o in &f.operators {
-        for d in &o.options {
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{},{},{},{},{},{}",
-                csv_field(&o.operator),
-                o.mass_kg,
-                csv_field(&o.machine),
-                csv_field(&d.seat),
-                d.a8,
-                axis_or_dash(d.a8_axis),
-                d.vdv,
-                axis_or_dash(d.vdv_axis),
-                d.status.key(),
-                d.a8_change_pct.map(|v| v.to_string()).unwrap_or_default(),
-                d.endstop_impacts
-            );
-        }
-    }
-    s
+/// `wbv analyze --format csv`: one row per axis, then one `daily` row
+/// (schema [`schema::axis_metrics`]).
+///
+/// # Errors
+/// As [`csv::csv`].
+pub fn analysis_csv(a: &Analysis) -> crate::Result<String> {
+    csv::csv(&schema::axis_metrics(), &schema::axis_rows(a))
 }

@@ -433,6 +433,9 @@ pub struct SeatModel {
     /// Moving mass of the seat suspension m2 (kg), required for 2DOF.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub suspension_mass_kg: Option<f64>,
+    /// The file the model was read from (None for a preset or TOML text).
+    #[serde(skip)]
+    pub source: Option<std::path::PathBuf>,
     /// Upper stage (cushion), between the operator and m2 (or the floor).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cushion: Option<Stage>,
@@ -513,7 +516,9 @@ impl SeatModel {
     /// field for unknown keys, missing keys or invalid values.
     pub fn from_toml_file(path: &Path) -> Result<SeatModel> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        Self::from_toml_str(&text, &path.display().to_string())
+        let mut m = Self::from_toml_str(&text, &path.display().to_string())?;
+        m.source = Some(path.to_path_buf());
+        Ok(m)
     }
 
     /// Parse and validate a model from TOML text; `source_name` is used in

@@ -50,6 +50,7 @@
 //! with [`Error::Integration`].
 
 pub mod analytic;
+pub mod peak;
 pub mod plot;
 pub mod source;
 pub mod sweep;

@@ -312,7 +312,7 @@ impl CabSource {
             ),
             (
                 "y".into(),
-                "lateral: not modelled (no roll), written as 0".into(),
+                "lateral at the seat mounting point (roll-induced: left/right track difference through the roll mode)".into(),
             ),
             ("z".into(), "vertical at the seat mounting point".into()),
         ]

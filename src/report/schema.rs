@@ -1,0 +1,452 @@
+//! One column schema per output table. A schema is a list of [`Column`]s:
+//! a machine key (the CSV header, spelled like the JSON), a human header, a
+//! unit and an accessor returning a typed [`Cell`]. Every renderer (text
+//! table [`super::text`], CSV [`super::csv`], HTML [`super::html`], and any
+//! new format) walks the same columns, so a column cannot hold one quantity
+//! in the CSV and another in the table.
+//!
+//! Tables: seat results ([`seat_results`]), axis metrics ([`axis_metrics`]),
+//! daily operations ([`daily_operations`]), fleet operators
+//! ([`fleet_operators`]), fleet summary ([`fleet_summary`]) and
+//! transmissibility points ([`transmissibility_points`]).
+
+use crate::analysis::{Analysis, AxisResult};
+use crate::compare::SeatResult;
+use crate::exposure::{Daily, Exposure, HealthZone, OperationShare, Status};
+use crate::fleet::{FleetResult, OperatorResult, OptionDay, OptionSummary};
+use crate::signal::Axis;
+use crate::sim::{Curve, Point};
+
+/// One typed value of a table.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Cell {
+    /// A number: tables print `precision` decimals, CSV the full precision
+    /// (shortest text that reads back to the same `f64`).
+    Num { value: f64, precision: usize },
+    /// A count.
+    Int(u64),
+    /// Free text (names, paths).
+    Text(String),
+    /// An enumerated value: `key` is its serde spelling (CSV), `label` the
+    /// text of tables.
+    Enum { key: String, label: String },
+    /// An exposure status (CSV: serde spelling; tables: label; HTML: row colour).
+    Status(Status),
+    /// A yes/no flag (CSV `true`/`false`).
+    Flag(bool),
+    /// No value (JSON null): empty in CSV, the given text in tables (`-`, `never`).
+    Missing(&'static str),
+}
+
+impl Cell {
+    /// A number with `precision` decimals in tables.
+    pub fn num(value: f64, precision: usize) -> Cell {
+        Cell::Num { value, precision }
+    }
+
+    /// An optional number (`-` in tables when absent).
+    pub fn opt(value: Option<f64>, precision: usize) -> Cell {
+        value.map_or(Cell::Missing("-"), |v| Cell::num(v, precision))
+    }
+
+    /// Optional hours (`never` when the threshold is never reached).
+    pub fn hours(value: Option<f64>) -> Cell {
+        value.map_or(Cell::Missing("never"), |v| Cell::num(v, 2))
+    }
+
+    /// An optional axis (`-` when none).
+    pub fn axis(a: Option<Axis>) -> Cell {
+        a.map_or(Cell::Missing("-"), |a| Cell::Enum {
+            key: a.name().into(),
+            label: a.name().into(),
+        })
+    }
+
+    /// Text of the cell in a table (human spelling).
+    pub fn text(&self) -> String {
+        match self {
+            Cell::Num { value, precision } => format!("{value:.precision$}"),
+            Cell::Int(n) => n.to_string(),
+            Cell::Text(s) => s.clone(),
+            Cell::Enum { label, .. } => label.clone(),
+            Cell::Status(s) => s.label().into(),
+            Cell::Flag(b) => if *b { "yes" } else { "no" }.into(),
+            Cell::Missing(t) => (*t).into(),
+        }
+    }
+
+    /// Text of the cell in machine-readable formats (CSV): full precision,
+    /// serde spelling, empty when missing.
+    pub fn raw(&self) -> String {
+        match self {
+            Cell::Num { value, .. } => value.to_string(),
+            Cell::Int(n) => n.to_string(),
+            Cell::Text(s) => s.clone(),
+            Cell::Enum { key, .. } => key.clone(),
+            Cell::Status(s) => s.key().into(),
+            Cell::Flag(b) => b.to_string(),
+            Cell::Missing(_) => String::new(),
+        }
+    }
+
+    /// The number held, if any.
+    pub fn number(&self) -> Option<f64> {
+        match self {
+            Cell::Num { value, .. } => Some(*value),
+            Cell::Int(n) => Some(*n as f64),
+            _ => None,
+        }
+    }
+}
+
+/// One column of a table.
+pub struct Column<R> {
+    /// Machine name: CSV header, spelled like the JSON key.
+    pub key: &'static str,
+    /// Human header of tables.
+    pub header: &'static str,
+    /// Unit (empty when none).
+    pub unit: &'static str,
+    /// The value of this column in a row.
+    pub value: fn(&R) -> Cell,
+}
+
+impl<R> Column<R> {
+    const fn new(
+        key: &'static str,
+        header: &'static str,
+        unit: &'static str,
+        value: fn(&R) -> Cell,
+    ) -> Self {
+        Column {
+            key,
+            header,
+            unit,
+            value,
+        }
+    }
+}
+
+/// The status of a row, for renderers that colour rows (first `Status` cell).
+pub fn row_status<R>(cols: &[Column<R>], row: &R) -> Option<Status> {
+    cols.iter().find_map(|c| match (c.value)(row) {
+        Cell::Status(s) => Some(s),
+        _ => None,
+    })
+}
+
+fn zone(z: HealthZone) -> Cell {
+    Cell::Enum {
+        key: z.key().into(),
+        label: z.label().into(),
+    }
+}
+
+fn text(s: &str) -> Cell {
+    Cell::Text(s.to_string())
+}
+
+fn z_metrics(r: &SeatResult) -> Option<&crate::metrics::AxisMetrics> {
+    r.axes.get(&Axis::Z).map(|a| &a.metrics)
+}
+
+/// Seat results of a comparison: one row per seat option x operator mass.
+pub fn seat_results() -> Vec<Column<SeatResult>> {
+    fn zm(r: &SeatResult, f: fn(&crate::metrics::AxisMetrics) -> f64, p: usize) -> Cell {
+        Cell::opt(z_metrics(r).map(f), p)
+    }
+    vec![
+        Column::new("seat", "seat", "", |r| text(&r.seat)),
+        Column::new("mass_kg", "mass", "kg", |r| Cell::num(r.mass_kg, 1)),
+        Column::new("preload", "preload", "", |r| Cell::Enum {
+            key: r.preload.key().into(),
+            label: r.preload.key().into(),
+        }),
+        Column::new("seat_factor", "SEAT", "", |r| Cell::num(r.seat_factor, 3)),
+        Column::new("vdv_ratio", "VDV ratio", "", |r| Cell::num(r.vdv_ratio, 3)),
+        Column::new("aw_z", "a_wz", "m/s^2", |r| zm(r, |m| m.aw, 3)),
+        Column::new("vdv_z", "VDV_z", "m/s^1.75", |r| zm(r, |m| m.vdv, 3)),
+        Column::new("mtvv_z", "MTVV_z", "m/s^2", |r| zm(r, |m| m.mtvv, 3)),
+        Column::new("crest_factor_z", "CF_z", "", |r| {
+            zm(r, |m| m.crest_factor, 2)
+        }),
+        Column::new("a8", "A(8)", "m/s^2", |r| Cell::num(r.a8, 3)),
+        Column::new("a8_axis", "A(8) axis", "", |r| Cell::axis(r.a8_axis)),
+        Column::new("vdv", "VDV", "m/s^1.75", |r| Cell::num(r.vdv, 3)),
+        Column::new("vdv_axis", "VDV axis", "", |r| Cell::axis(r.vdv_axis)),
+        Column::new("status", "status", "", |r| Cell::Status(r.status)),
+        Column::new("time_to_eav_a8_h", "to EAV A(8)", "h", |r| {
+            Cell::hours(r.time_to_eav_h.a8)
+        }),
+        Column::new("time_to_elv_a8_h", "to ELV A(8)", "h", |r| {
+            Cell::hours(r.time_to_elv_h.a8)
+        }),
+        Column::new("time_to_eav_vdv_h", "to EAV VDV", "h", |r| {
+            Cell::hours(r.time_to_eav_h.vdv)
+        }),
+        Column::new("time_to_elv_vdv_h", "to ELV VDV", "h", |r| {
+            Cell::hours(r.time_to_elv_h.vdv)
+        }),
+        Column::new("endstop_impacts", "impacts", "", |r| {
+            Cell::Int(r.endstop_impacts)
+        }),
+        Column::new("impacts_per_min", "impacts/min", "1/min", |r| {
+            Cell::num(r.impacts_per_min, 2)
+        }),
+        Column::new("endstop_flag", "end stops", "", |r| {
+            Cell::Flag(r.endstop_flag)
+        }),
+        Column::new("a8_change_pct", "dA(8)", "%", |r| {
+            Cell::opt(r.change_vs_stock.map(|c| c.a8_pct), 1)
+        }),
+        Column::new("vdv_change_pct", "dVDV", "%", |r| {
+            Cell::opt(r.change_vs_stock.map(|c| c.vdv_pct), 1)
+        }),
+        Column::new("seat_source", "seat file", "", |r| text(&r.seat_source)),
+    ]
+}
+
+/// One row of the axis metrics table: an axis of an analysis, or (axis
+/// `None`) the daily row.
+pub struct AxisRow<'a> {
+    pub input: &'a str,
+    pub axis: Option<Axis>,
+    pub result: Option<&'a AxisResult>,
+    pub exposure: &'a Exposure,
+}
+
+/// The rows of an analysis: each axis, then the daily row.
+pub fn axis_rows(a: &Analysis) -> Vec<AxisRow<'_>> {
+    let mut v: Vec<AxisRow<'_>> = a
+        .axes
+        .iter()
+        .map(|(&axis, r)| AxisRow {
+            input: &a.input.path,
+            axis: Some(axis),
+            result: Some(r),
+            exposure: &a.exposure,
+        })
+        .collect();
+    v.push(AxisRow {
+        input: &a.input.path,
+        axis: None,
+        result: None,
+        exposure: &a.exposure,
+    });
+    v
+}
+
+/// Axis metrics of an analysis (`wbv analyze`): one row per axis, then `daily`.
+pub fn axis_metrics<'a>() -> Vec<Column<AxisRow<'a>>> {
+    fn m(r: &AxisRow<'_>, f: fn(&AxisResult) -> f64, p: usize) -> Cell {
+        Cell::opt(r.result.map(f), p)
+    }
+    vec![
+        Column::new("input", "input", "", |r| text(r.input)),
+        Column::new("axis", "axis", "", |r| match r.axis {
+            Some(a) => text(a.name()),
+            None => Cell::Text(format!(
+                "daily:{}/{}",
+                r.exposure.a8_axis_label(),
+                r.exposure.vdv_axis_label()
+            )),
+        }),
+        Column::new("weighting", "W", "", |r| {
+            r.result.map_or(Cell::Missing("-"), |x| text(&x.weighting))
+        }),
+        Column::new("k", "k", "", |r| m(r, |x| x.k, 1)),
+        Column::new("aw", "a_w", "m/s^2", |r| m(r, |x| x.metrics.aw, 4)),
+        Column::new("vdv", "VDV", "m/s^1.75", |r| m(r, |x| x.metrics.vdv, 4)),
+        Column::new("mtvv", "MTVV", "m/s^2", |r| m(r, |x| x.metrics.mtvv, 4)),
+        Column::new("crest_factor", "CF", "", |r| {
+            m(r, |x| x.metrics.crest_factor, 2)
+        }),
+        Column::new("peak", "peak", "m/s^2", |r| m(r, |x| x.metrics.peak, 4)),
+        Column::new("unweighted_rms", "rms", "m/s^2", |r| {
+            m(r, |x| x.metrics.unweighted_rms, 4)
+        }),
+        Column::new("evdv", "eVDV", "m/s^1.75", |r| m(r, |x| x.metrics.evdv, 4)),
+        Column::new("mtvv_ratio", "MTVV/aw", "", |r| {
+            m(r, |x| x.metrics.mtvv_ratio, 2)
+        }),
+        Column::new("vdv_ratio", "VDVrat", "", |r| {
+            m(r, |x| x.metrics.vdv_ratio, 2)
+        }),
+        Column::new("a8", "A(8)", "m/s^2", |r| match r.axis {
+            Some(a) => Cell::opt(r.exposure.a8_per_axis[a.index()], 4),
+            None => Cell::num(r.exposure.a8, 4),
+        }),
+        Column::new("vdv_exposure", "VDV exp", "m/s^1.75", |r| match r.axis {
+            Some(a) => Cell::opt(r.exposure.vdv_per_axis[a.index()], 4),
+            None => Cell::num(r.exposure.vdv, 4),
+        }),
+        Column::new("status", "status", "", |r| match r.axis {
+            Some(_) => Cell::Missing("-"),
+            None => Cell::Status(r.exposure.status),
+        }),
+    ]
+}
+
+/// One row of the daily operations table: an operation, or (`op` None) the day.
+pub struct DailyRow<'a> {
+    pub op: Option<&'a OperationShare>,
+    pub exposure: &'a Exposure,
+}
+
+/// The rows of a day: each operation, then the daily row.
+pub fn daily_rows(d: &Daily) -> Vec<DailyRow<'_>> {
+    let mut v: Vec<DailyRow<'_>> = d
+        .operations
+        .iter()
+        .map(|o| DailyRow {
+            op: Some(o),
+            exposure: &d.exposure,
+        })
+        .collect();
+    v.push(DailyRow {
+        op: None,
+        exposure: &d.exposure,
+    });
+    v
+}
+
+fn daily_axis(r: &DailyRow<'_>, a8: bool, j: usize) -> Cell {
+    let v = match (r.op, a8) {
+        (Some(o), true) => o.partial_a8[j],
+        (Some(o), false) => o.partial_vdv[j],
+        (None, true) => r.exposure.a8_per_axis[j],
+        (None, false) => r.exposure.vdv_per_axis[j],
+    };
+    Cell::opt(v, 3)
+}
+
+/// Operations of a working day (`wbv daily`), then the daily row.
+pub fn daily_operations<'a>() -> Vec<Column<DailyRow<'a>>> {
+    vec![
+        Column::new("operation", "operation", "", |r| {
+            r.op.map_or(text("daily"), |o| text(&o.name))
+        }),
+        Column::new("hours", "hours", "h", |r| {
+            Cell::num(r.op.map_or(r.exposure.exposure_time_h, |o| o.duration_h), 2)
+        }),
+        Column::new("a8_x", "A8x", "m/s^2", |r| daily_axis(r, true, 0)),
+        Column::new("a8_y", "A8y", "m/s^2", |r| daily_axis(r, true, 1)),
+        Column::new("a8_z", "A8z", "m/s^2", |r| daily_axis(r, true, 2)),
+        Column::new("vdv_x", "VDVx", "m/s^1.75", |r| daily_axis(r, false, 0)),
+        Column::new("vdv_y", "VDVy", "m/s^1.75", |r| daily_axis(r, false, 1)),
+        Column::new("vdv_z", "VDVz", "m/s^1.75", |r| daily_axis(r, false, 2)),
+        Column::new("share_a8", "A8 share", "", |r| {
+            Cell::opt(r.op.map(|o| o.share_a8), 3)
+        }),
+        Column::new("share_vdv", "VDV share", "", |r| {
+            Cell::opt(r.op.map(|o| o.share_vdv), 3)
+        }),
+    ]
+}
+
+/// The rows of the fleet operators table: every operator x seat option.
+pub fn operator_rows(f: &FleetResult) -> Vec<(&OperatorResult, &OptionDay)> {
+    f.operators
+        .iter()
+        .flat_map(|o| o.options.iter().map(move |d| (o, d)))
+        .collect()
+}
+
+/// Fleet operators: one row per operator x machine x seat option.
+pub fn fleet_operators<'a>() -> Vec<Column<(&'a OperatorResult, &'a OptionDay)>> {
+    vec![
+        Column::new("operator", "operator", "", |r| text(&r.0.operator)),
+        Column::new("mass_kg", "mass", "kg", |r| Cell::num(r.0.mass_kg, 1)),
+        Column::new("machine", "machine", "", |r| text(&r.0.machine)),
+        Column::new("seat", "seat", "", |r| text(&r.1.seat)),
+        Column::new("a8", "A(8)", "m/s^2", |r| Cell::num(r.1.a8, 3)),
+        Column::new("a8_axis", "A(8) axis", "", |r| Cell::axis(r.1.a8_axis)),
+        Column::new("vdv", "VDV", "m/s^1.75", |r| Cell::num(r.1.vdv, 3)),
+        Column::new("vdv_axis", "VDV axis", "", |r| Cell::axis(r.1.vdv_axis)),
+        Column::new("status", "status", "", |r| Cell::Status(r.1.status)),
+        Column::new("a8_change_pct", "dA(8)", "%", |r| {
+            Cell::opt(r.1.a8_change_pct, 1)
+        }),
+        Column::new("endstop_impacts", "impacts", "", |r| {
+            Cell::Int(r.1.endstop_impacts)
+        }),
+        Column::new("impacts_per_hour", "impacts/h", "1/h", |r| {
+            Cell::num(r.1.impacts_per_hour, 1)
+        }),
+        Column::new("endstop_flag", "end stops", "", |r| {
+            Cell::Flag(r.1.endstop_flag)
+        }),
+        Column::new("hgcz_b1", "Annex B (B.1)", "", |r| {
+            zone(r.1.daily.exposure.hgcz_b1)
+        }),
+    ]
+}
+
+/// Fleet summary: one row per seat option, in rank order.
+pub fn fleet_summary() -> Vec<Column<OptionSummary>> {
+    vec![
+        Column::new("rank", "rank", "", |r| Cell::Int(r.rank as u64)),
+        Column::new("seat", "seat", "", |r| text(&r.seat)),
+        Column::new("operators", "shifts", "", |r| Cell::Int(r.operators as u64)),
+        Column::new("at_or_above_eav", "at/above EAV", "", |r| {
+            Cell::Int(r.at_or_above_eav as u64)
+        }),
+        Column::new("at_or_above_elv", "at/above ELV", "", |r| {
+            Cell::Int(r.at_or_above_elv as u64)
+        }),
+        Column::new("mean_a8", "mean A(8)", "m/s^2", |r| Cell::num(r.mean_a8, 3)),
+        Column::new("mean_vdv", "mean VDV", "m/s^1.75", |r| {
+            Cell::num(r.mean_vdv, 3)
+        }),
+        Column::new("mean_a8_change_pct", "mean dA(8)", "%", |r| {
+            Cell::opt(r.mean_a8_change_pct, 1)
+        }),
+        Column::new("max_impacts_per_min", "max impacts/min", "1/min", |r| {
+            Cell::num(r.max_impacts_per_min, 2)
+        }),
+        Column::new("endstop_flag", "end stops", "", |r| {
+            Cell::Flag(r.endstop_flag)
+        }),
+    ]
+}
+
+/// The rows of the transmissibility table: every point of every curve.
+pub fn point_rows(curves: &[Curve]) -> Vec<(&Curve, &Point)> {
+    curves
+        .iter()
+        .flat_map(|c| c.points.iter().map(move |p| (c, p)))
+        .collect()
+}
+
+/// Transmissibility points: one row per curve x frequency.
+pub fn transmissibility_points<'a>() -> Vec<Column<(&'a Curve, &'a Point)>> {
+    vec![
+        Column::new("seat", "seat", "", |r| text(&r.0.seat)),
+        Column::new("mass_kg", "mass", "kg", |r| Cell::num(r.0.mass_kg, 1)),
+        Column::new("amplitude_m", "amplitude", "m", |r| {
+            Cell::num(r.0.amplitude_m, 4)
+        }),
+        Column::new("friction", "friction", "", |r| Cell::Flag(r.0.friction)),
+        Column::new("preload", "preload", "", |r| Cell::Enum {
+            key: r.0.preload.key().into(),
+            label: r.0.preload.key().into(),
+        }),
+        Column::new("method", "method", "", |r| {
+            let k = match r.0.method {
+                crate::sim::Method::Numerical => "numerical",
+                crate::sim::Method::Analytical => "analytical",
+            };
+            Cell::Enum {
+                key: k.into(),
+                label: k.into(),
+            }
+        }),
+        Column::new("freq_hz", "freq", "Hz", |r| Cell::num(r.1.freq_hz, 2)),
+        Column::new("tr", "tr", "", |r| Cell::num(r.1.tr, 4)),
+        Column::new("tr_m2", "tr_m2", "", |r| Cell::opt(r.1.tr_m2, 4)),
+        Column::new("impacts", "impacts", "", |r| Cell::Int(r.1.impacts)),
+        Column::new("stuck_fraction", "stuck", "", |r| {
+            Cell::opt(r.1.stuck_fraction, 2)
+        }),
+    ]
+}

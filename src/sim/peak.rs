@@ -1,0 +1,172 @@
+//! What the maximum of a transmissibility curve is: a resonance inside the
+//! sweep, a maximum at the sweep's edge (the resonance may lie outside it),
+//! or no resonance at all because friction holds the seat stuck (tr = 1).
+//! A sweep's lowest frequency is never called a resonance.
+
+use super::sweep::Curve;
+use serde::Serialize;
+
+/// |tr - 1| at or below this counts as "moves with the floor" (stuck), for
+/// points without a stuck fraction (the attenuation threshold of the sweep).
+pub const STUCK_TR_TOL: f64 = super::sweep::ATTENUATION_EPS;
+
+/// A point whose friction stage is stuck for at least this fraction of the
+/// measured cycles is stuck.
+pub const STUCK_FRACTION: f64 = 0.99;
+
+/// Classification of the largest transmissibility of a curve.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Peak {
+    /// A maximum above 1 with lower points on both sides.
+    Resonance { freq_hz: f64, tr: f64 },
+    /// The maximum is the first or last swept frequency: extend the sweep.
+    AtSweepEdge { freq_hz: f64, tr: f64 },
+    /// No point rises above 1: the seat is stuck (tr = 1) from the lowest
+    /// frequency up to `up_to_hz`, and attenuates or stays stuck above.
+    Stuck { up_to_hz: f64 },
+    /// No points.
+    Empty,
+}
+
+impl Curve {
+    /// The classification of this curve's maximum.
+    pub fn peak(&self) -> Peak {
+        let mut pts: Vec<(f64, f64, bool)> = self
+            .points
+            .iter()
+            .map(|p| {
+                let stuck = match p.stuck_fraction {
+                    Some(s) => s >= STUCK_FRACTION,
+                    None => (p.tr - 1.0).abs() <= STUCK_TR_TOL,
+                };
+                (p.freq_hz, p.tr, stuck)
+            })
+            .collect();
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let Some(&(_, _, stuck0)) = pts.first() else {
+            return Peak::Empty;
+        };
+        let (ipk, &(fpk, trpk, _)) = pts
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1 .1.total_cmp(&b.1 .1))
+            .expect("non-empty");
+        // stuck from the lowest frequency and never above 1 (to within the
+        // stuck points' own rounding): no resonance in the sweep
+        let moving_max = pts
+            .iter()
+            .filter(|p| !p.2)
+            .map(|p| p.1)
+            .fold(f64::NEG_INFINITY, f64::max);
+        if stuck0 && moving_max <= 1.0 + STUCK_TR_TOL {
+            let up_to = pts
+                .iter()
+                .take_while(|p| p.2)
+                .last()
+                .map_or(pts[0].0, |p| p.0);
+            return Peak::Stuck { up_to_hz: up_to };
+        }
+        if ipk == 0 || ipk + 1 == pts.len() {
+            Peak::AtSweepEdge {
+                freq_hz: fpk,
+                tr: trpk,
+            }
+        } else {
+            Peak::Resonance {
+                freq_hz: fpk,
+                tr: trpk,
+            }
+        }
+    }
+}
+
+impl std::fmt::Display for Peak {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Peak::Resonance { freq_hz, tr } => {
+                write!(f, "resonance {freq_hz:.2} Hz  peak {tr:.3}")
+            }
+            Peak::AtSweepEdge { freq_hz, tr } => write!(
+                f,
+                "maximum at the sweep edge ({freq_hz:.2} Hz, tr {tr:.3}): the resonance may lie outside, extend --freqs"
+            ),
+            Peak::Stuck { up_to_hz } => {
+                write!(f, "no resonance: stuck (tr = 1) up to {up_to_hz:.2} Hz")
+            }
+            Peak::Empty => f.write_str("no points"),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::seat::Preload;
+    use crate::sim::sweep::{summarize, Method, Point};
+
+    fn curve(pts: &[(f64, f64)]) -> Curve {
+        let points: Vec<Point> = pts
+            .iter()
+            .map(|&(f, tr)| Point {
+                freq_hz: f,
+                tr,
+                tr_m2: None,
+                tr_branches: Vec::new(),
+                impacts: 0,
+                stuck_fraction: None,
+                max_rel_disp_m: None,
+            })
+            .collect();
+        Curve {
+            seat: "s".into(),
+            mass_kg: 80.0,
+            amplitude_m: 0.0025,
+            friction: true,
+            method: Method::Numerical,
+            preload: Preload::Tuned,
+            summary: summarize(&points),
+            points,
+        }
+    }
+
+    #[test]
+    fn interior_maximum_is_a_resonance() {
+        let c = curve(&[(0.5, 1.1), (1.0, 2.5), (2.0, 0.5)]);
+        assert_eq!(
+            c.peak(),
+            Peak::Resonance {
+                freq_hz: 1.0,
+                tr: 2.5
+            }
+        );
+    }
+
+    #[test]
+    fn maximum_at_either_edge_is_not_a_resonance() {
+        let lo = curve(&[(0.5, 3.0), (1.0, 2.0), (2.0, 0.5)]);
+        assert_eq!(
+            lo.peak(),
+            Peak::AtSweepEdge {
+                freq_hz: 0.5,
+                tr: 3.0
+            }
+        );
+        assert!(lo.peak().to_string().contains("extend --freqs"));
+        let hi = curve(&[(0.5, 1.0), (1.0, 1.2), (2.0, 1.5)]);
+        assert!(matches!(hi.peak(), Peak::AtSweepEdge { freq_hz, .. } if freq_hz == 2.0));
+    }
+
+    #[test]
+    fn friction_locked_seat_has_no_resonance() {
+        let c = curve(&[(0.5, 1.0), (1.0, 1.0000001), (2.0, 0.9999), (4.0, 0.6)]);
+        assert_eq!(c.peak(), Peak::Stuck { up_to_hz: 1.0 });
+        assert_eq!(
+            c.peak().to_string(),
+            "no resonance: stuck (tr = 1) up to 1.00 Hz"
+        );
+        // a stuck start followed by a real resonance is a resonance
+        let r = curve(&[(0.5, 1.0), (1.0, 1.8), (2.0, 0.5)]);
+        assert!(matches!(r.peak(), Peak::Resonance { freq_hz, .. } if freq_hz == 1.0));
+    }
+}
