@@ -56,7 +56,7 @@ pub struct CompareOptions {
 /// First-order DC blocker y[n] = a (y[n-1] + x[n] - x[n-1]), primed so the
 /// first sample gives zero output (no start transient from gravity).
 #[derive(Debug, Clone)]
-struct DcBlock {
+pub(crate) struct DcBlock {
     a: f64,
     x1: f64,
     y1: f64,
@@ -64,7 +64,7 @@ struct DcBlock {
 }
 
 impl DcBlock {
-    fn new(fs: f64, fc: f64) -> Self {
+    pub(crate) fn new(fs: f64, fc: f64) -> Self {
         let rc = 1.0 / (2.0 * std::f64::consts::PI * fc);
         let dt = 1.0 / fs;
         DcBlock {
@@ -75,7 +75,7 @@ impl DcBlock {
         }
     }
 
-    fn process(&mut self, x: &[f64], out: &mut Vec<f64>) {
+    pub(crate) fn process(&mut self, x: &[f64], out: &mut Vec<f64>) {
         out.clear();
         if !self.primed && !x.is_empty() {
             self.x1 = x[0];

@@ -43,6 +43,7 @@ pub mod metrics;
 pub mod output;
 pub mod report;
 pub mod seat;
+pub mod seat_test;
 pub mod signal;
 pub mod sim;
 pub mod spectral;

@@ -20,6 +20,28 @@ use realfft::{RealFftPlanner, RealToComplex};
 use rustfft::num_complex::Complex64;
 use std::sync::Arc;
 
+/// Data window of the Welch segments (both DFT-even, "periodic" forms).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Window {
+    /// Hann, `w[n] = 0.5 - 0.5 cos(2 pi n / L)`.
+    #[default]
+    Hann,
+    /// Hamming, `w[n] = 0.54 - 0.46 cos(2 pi n / L)`.
+    Hamming,
+}
+
+impl Window {
+    /// Window value at sample `n` of a segment of length `len`.
+    pub fn value(self, n: usize, len: usize) -> f64 {
+        let c = (2.0 * std::f64::consts::PI * n as f64 / len as f64).cos();
+        match self {
+            Window::Hann => 0.5 - 0.5 * c,
+            Window::Hamming => 0.54 - 0.46 * c,
+        }
+    }
+}
+
 /// Streaming Welch estimator of the one-sided auto spectral density of one
 /// signal, or (with two inputs) of the cross spectral density `G_xy`.
 pub struct Welch {
@@ -59,7 +81,22 @@ impl Welch {
     /// [`Error::SampleRate`] if `fs` is not positive and finite;
     /// [`Error::Argument`] if `segment_len < 4` or `overlap` is not in `[0, 1)`.
     pub fn new(fs: f64, segment_len: usize, overlap: f64) -> Result<Self> {
-        Self::build(fs, segment_len, overlap, false)
+        Self::build(fs, segment_len, overlap, false, Window::Hann)
+    }
+
+    /// As [`Welch::new`] (`cross = false`) or [`Welch::new_cross`] with the
+    /// given data window.
+    ///
+    /// # Errors
+    /// As [`Welch::new`].
+    pub fn with_window(
+        fs: f64,
+        segment_len: usize,
+        overlap: f64,
+        cross: bool,
+        window: Window,
+    ) -> Result<Self> {
+        Self::build(fs, segment_len, overlap, cross, window)
     }
 
     /// A cross-spectrum estimator `G_xy = 2 conj(X) Y / (fs sum w^2)` (one-sided).
@@ -67,10 +104,10 @@ impl Welch {
     /// # Errors
     /// As [`Welch::new`].
     pub fn new_cross(fs: f64, segment_len: usize, overlap: f64) -> Result<Self> {
-        Self::build(fs, segment_len, overlap, true)
+        Self::build(fs, segment_len, overlap, true, Window::Hann)
     }
 
-    fn build(fs: f64, seg: usize, overlap: f64, cross: bool) -> Result<Self> {
+    fn build(fs: f64, seg: usize, overlap: f64, cross: bool, win: Window) -> Result<Self> {
         if !(fs.is_finite() && fs > 0.0) {
             return Err(Error::SampleRate {
                 fs,
@@ -92,10 +129,8 @@ impl Welch {
             });
         }
         let step = ((seg as f64 * (1.0 - overlap)).round() as usize).clamp(1, seg);
-        // Periodic Hann window (the DFT-even form used for spectral analysis).
-        let window: Vec<f64> = (0..seg)
-            .map(|n| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * n as f64 / seg as f64).cos())
-            .collect();
+        // Periodic (DFT-even) window, the form used for spectral analysis.
+        let window: Vec<f64> = (0..seg).map(|n| win.value(n, seg)).collect();
         let win_power = window.iter().map(|w| w * w).sum();
         let fft = RealFftPlanner::<f64>::new().plan_fft_forward(seg);
         let spec_x = fft.make_output_vec();

@@ -413,6 +413,19 @@ pub struct SeatModel {
     /// Lower stage (suspension), between m2 (or the operator) and the floor.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub suspension: Option<Stage>,
+    /// Parameters `wbv seat-test --fit FILE` calibrates (see
+    /// [`crate::seat_test::fit`]); ignored by every other command.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fit: Option<FitSpec>,
+}
+
+/// `[fit]` table of a seat TOML: which parameters are free in a calibration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FitSpec {
+    /// Parameter names, e.g. `"suspension.k_n_m"`, `"suspension.damping_ns_m"`,
+    /// `"suspension.friction.force_n"`, `"cushion.k_n_m"`, `"cushion.damping_ns_m"`.
+    pub free: Vec<String>,
 }
 
 /// Names of the built-in presets.
