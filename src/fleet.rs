@@ -210,13 +210,7 @@ impl Fleet {
         self.settings
             .seats
             .iter()
-            .map(|s| {
-                if s.ends_with(".toml") {
-                    SeatModel::from_toml_file(&self.resolve(Path::new(s)))
-                } else {
-                    SeatModel::preset(s)
-                }
-            })
+            .map(|s| SeatModel::resolve(s, &self.base_dir))
             .collect()
     }
 

@@ -64,13 +64,7 @@ pub fn resolve_seats(list: &str) -> anyhow::Result<Vec<SeatModel>> {
     list.split(',')
         .map(|s| s.trim())
         .filter(|s| !s.is_empty())
-        .map(|s| {
-            if s.ends_with(".toml") {
-                SeatModel::from_toml_file(Path::new(s)).map_err(anyhow::Error::from)
-            } else {
-                SeatModel::preset(s).map_err(anyhow::Error::from)
-            }
-        })
+        .map(|s| SeatModel::resolve(s, Path::new("")).map_err(anyhow::Error::from))
         .collect()
 }
 

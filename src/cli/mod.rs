@@ -8,6 +8,7 @@ pub mod daily;
 pub mod demo;
 pub mod fleet;
 pub mod profile;
+pub mod seat_test;
 pub mod terrain;
 pub mod transmissibility;
 
@@ -37,6 +38,8 @@ pub enum Command {
     Profile(profile::Args),
     /// Retrofit comparison: every seat option x operator mass on one floor input.
     Compare(compare::Args),
+    /// Seat test from a measured floor + seat-pad pair: SEAT, transmissibility, model fit (ISO 10326-1).
+    SeatTest(seat_test::Args),
     /// Fleet assessment: operators x machines x seat options over a shift.
     Fleet(fleet::Args),
     /// The built-in realistic case: tractor shift, three seats, five operators; writes ./wbv-demo/.
@@ -52,6 +55,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Terrain(a) => terrain::run(a),
         Command::Profile(a) => profile::run(a),
         Command::Compare(a) => compare::run(a),
+        Command::SeatTest(a) => seat_test::run(a),
         Command::Fleet(a) => fleet::run(a),
         Command::Demo(a) => demo::run(a),
     }

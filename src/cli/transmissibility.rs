@@ -81,7 +81,11 @@ pub struct Args {
 
 fn load_seat(spec: &str) -> anyhow::Result<SeatModel> {
     let p = Path::new(spec);
-    if spec.ends_with(".toml") || p.exists() {
+    if spec.contains('@') {
+        // CUSHION@SEAT retrofit (wbv::seat::retrofit)
+        SeatModel::resolve(spec, Path::new(""))
+            .with_context(|| format!("loading seat model {spec}"))
+    } else if spec.ends_with(".toml") || p.exists() {
         SeatModel::from_toml_file(p).with_context(|| format!("loading seat model {spec}"))
     } else {
         Ok(SeatModel::preset(spec)?)

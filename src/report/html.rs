@@ -25,12 +25,12 @@ pub const REFERENCE_MASS_KG: f64 = 81.9;
 /// Base amplitude of the report's transmissibility curves (paper Table A1), m.
 pub const CURVE_AMPLITUDE_M: f64 = 0.0025;
 
-fn perr<E: std::fmt::Display>(e: E) -> Error {
+pub(crate) fn perr<E: std::fmt::Display>(e: E) -> Error {
     Error::input(format!("chart: {e}"))
 }
 
 /// Draw the series legend (upper right, framed) of a chart.
-fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+pub(crate) fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
 ) -> Result<()> {
     chart
@@ -82,7 +82,7 @@ pub fn transmissibility_curves(
         .collect()
 }
 
-fn color(i: usize) -> RGBColor {
+pub(crate) fn color(i: usize) -> RGBColor {
     const C: [RGBColor; 8] = [
         RGBColor(31, 119, 180),
         RGBColor(214, 39, 40),
@@ -286,7 +286,7 @@ fn spectra_svg(c: &Comparison, mass: f64) -> Result<String> {
 }
 
 /// Decimate a 1 s trace to at most `MAX_TRACE_POINTS` (max per bin).
-fn decimate(h: &[f32]) -> Vec<(f64, f64)> {
+pub(crate) fn decimate(h: &[f32]) -> Vec<(f64, f64)> {
     let bin = h.len().div_ceil(MAX_TRACE_POINTS).max(1);
     h.chunks(bin)
         .enumerate()
@@ -361,7 +361,7 @@ fn running_svg(c: &Comparison, mass: f64) -> Result<String> {
     Ok(svg)
 }
 
-fn esc(s: &str) -> String {
+pub(crate) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
@@ -544,7 +544,7 @@ figure { margin: 1.5em 0; } .note { color: #555; font-size: 13px; }
 </style>
 <script>window.wbvErrors = []; window.addEventListener('error', function (e) { window.wbvErrors.push(String(e.message)); });</script>"#;
 
-fn page_head(title: &str) -> String {
+pub(crate) fn page_head(title: &str) -> String {
     format!("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{t}</title>\n{STYLE}\n</head><body>\n<h1>{t}</h1>\n", t = esc(title))
 }
 

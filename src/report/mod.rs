@@ -184,6 +184,7 @@ pub fn analysis_csv(a: &Analysis) -> String {
 }
 
 pub mod html;
+pub mod seat_test;
 
 use crate::compare::Comparison;
 

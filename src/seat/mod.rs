@@ -30,6 +30,8 @@
 //! Presets live in `profiles/seats/*.toml` (embedded at compile time) and
 //! document where each number comes from.
 
+pub mod retrofit;
+
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;

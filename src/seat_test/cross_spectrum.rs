@@ -67,6 +67,10 @@ pub struct TrPoint {
     pub phase_deg: f64,
     /// Normalised random error of |H1| (B&P eq. (9.90)).
     pub h1_random_error: f64,
+    /// Floor auto spectral density G_ff, (m/s^2)^2/Hz.
+    pub floor_psd: f64,
+    /// Seat auto spectral density G_ss, (m/s^2)^2/Hz.
+    pub seat_psd: f64,
 }
 
 /// Measured transmissibility of one axis.
@@ -198,6 +202,8 @@ impl CrossSpectra {
                 coherence: coh,
                 phase_deg: h1.arg().to_degrees(),
                 h1_random_error: err,
+                floor_psd: gff,
+                seat_psd: gss,
             });
         }
         let peak = points

@@ -333,7 +333,8 @@ impl Fit {
                     .unwrap_or_else(|| " (not identifiable)".into())
             ));
         }
-        Ok(format!("{head}{body}"))
+        let nl = if body.ends_with('\n') { "" } else { "\n" };
+        Ok(format!("{head}{body}{nl}"))
     }
 }
 
@@ -837,7 +838,11 @@ pub fn fit(pair: &Pair, template: &SeatModel, o: &FitOptions) -> Result<Fit> {
     for (x0, r) in x_starts.iter().zip(results) {
         let r = r?;
         restarts.push(Restart {
-            start: bounds.iter().zip(x0).map(|(b, &x)| b.value_at(x).0).collect(),
+            start: bounds
+                .iter()
+                .zip(x0)
+                .map(|(b, &x)| b.value_at(x).0)
+                .collect(),
             cost: r.cost,
             evaluations: r.evaluations,
             converged: r.converged,

@@ -1,0 +1,271 @@
+//! `wbv seat-test`: SEAT, VDV ratio and transmissibility of a measured floor
+//! + seat-pad pair (ISO 10326-1), optionally a seat model calibrated to it.
+
+use super::analyze::{EvalArgs, ReadArgs};
+use super::common::{emit, Format, ReportArgs};
+use anyhow::{bail, Context};
+use std::path::{Path, PathBuf};
+use wbv::seat::SeatModel;
+use wbv::seat_test::fit::{fit, FitOptions};
+use wbv::seat_test::{seat_test, Channels, Pair, SeatTestOptions, SpectralOptions};
+use wbv::signal::{ColumnSpec, CsvSource};
+use wbv::spectral::Window;
+
+/// Arguments of `wbv seat-test`.
+#[derive(Debug, clap::Args)]
+#[command(after_help = "Examples:
+  wbv seat-test --floor floor.csv --seat seat.csv
+  wbv seat-test LOG.csv --floor-z acc_floor_z --seat-z acc_seat_z --rate 500
+  wbv seat-test --floor r1_floor.csv,r2_floor.csv,r3_floor.csv --seat r1_seat.csv,r2_seat.csv,r3_seat.csv
+  wbv seat-test --floor floor.csv --seat seat.csv --fit universal --mass 78 --fit-out my-seat.toml
+  wbv seat-test --floor floor.csv --seat seat.csv --fit stock-foam --mass 78 --report seat-report
+  wbv compare --input floor.csv --seats my-seat.toml,qzs-cushion@my-seat.toml,damped-qzs-cushion@my-seat.toml")]
+pub struct Args {
+    /// One log holding both positions (give --floor-z and --seat-z); several
+    /// logs (comma-separated or repeated) are several runs.
+    #[arg(value_name = "LOG.csv", value_delimiter = ',', conflicts_with_all = ["floor", "seat"])]
+    pub logs: Vec<PathBuf>,
+    /// Floor (platform) log(s), comma-separated for several runs.
+    #[arg(
+        long,
+        value_name = "FLOOR.csv",
+        value_delimiter = ',',
+        requires = "seat"
+    )]
+    pub floor: Vec<PathBuf>,
+    /// Seat-pad log(s), one per floor log, in the same order.
+    #[arg(
+        long,
+        value_name = "SEAT.csv",
+        value_delimiter = ',',
+        requires = "floor"
+    )]
+    pub seat: Vec<PathBuf>,
+    /// Floor x column (one-log mode; overrides --x for the floor file otherwise).
+    #[arg(long, value_name = "COL", allow_hyphen_values = true)]
+    pub floor_x: Option<ColumnSpec>,
+    /// Floor y column.
+    #[arg(long, value_name = "COL", allow_hyphen_values = true)]
+    pub floor_y: Option<ColumnSpec>,
+    /// Floor z column.
+    #[arg(long, value_name = "COL", allow_hyphen_values = true)]
+    pub floor_z: Option<ColumnSpec>,
+    /// Seat-pad x column.
+    #[arg(long, value_name = "COL", allow_hyphen_values = true)]
+    pub seat_x: Option<ColumnSpec>,
+    /// Seat-pad y column.
+    #[arg(long, value_name = "COL", allow_hyphen_values = true)]
+    pub seat_y: Option<ColumnSpec>,
+    /// Seat-pad z column.
+    #[arg(long, value_name = "COL", allow_hyphen_values = true)]
+    pub seat_z: Option<ColumnSpec>,
+    #[command(flatten)]
+    pub read: ReadArgs,
+    #[command(flatten)]
+    pub eval: EvalArgs,
+    /// Frequency resolution of the transmissibility, Hz (segment length fs/resolution).
+    #[arg(long, value_name = "HZ", default_value_t = 0.1)]
+    pub resolution: f64,
+    /// Window of the Welch segments (50 % overlap).
+    #[arg(long, value_enum, default_value_t = WindowArg::Hann)]
+    pub window: WindowArg,
+    /// Coherence gamma^2 below which H1 is not trusted (resonance search, low-coherence bands).
+    #[arg(long, value_name = "G2", default_value_t = 0.8)]
+    pub min_coherence: f64,
+    /// Largest recorder delay searched between the two logs, s.
+    #[arg(long, value_name = "S", default_value_t = 0.1)]
+    pub max_lag: f64,
+    /// Calibrate a seat model: preset topology (universal, stock-foam, ...) or a seat TOML
+    /// (its `[fit] free = [...]` list names the parameters to fit).
+    #[arg(long, value_name = "MODEL", requires = "mass")]
+    pub fit: Option<String>,
+    /// Operator mass on the seat during the measurement, kg (with --fit).
+    #[arg(long, value_name = "KG")]
+    pub mass: Option<f64>,
+    /// Write the calibrated seat as a TOML that every command accepts as a seat.
+    #[arg(long, value_name = "FILE.toml", requires = "fit")]
+    pub fit_out: Option<PathBuf>,
+    /// Free parameters (overrides the model's list), e.g. `suspension.k_n_m,suspension.friction.force_n`.
+    #[arg(long, value_name = "LIST", value_delimiter = ',', requires = "fit")]
+    pub free: Option<Vec<String>>,
+    /// Seconds of the record the fit uses (spread over the record in segments).
+    #[arg(long, value_name = "S", default_value_t = 120.0)]
+    pub fit_seconds: f64,
+    /// Length of one fit segment, s.
+    #[arg(long, value_name = "S", default_value_t = 20.0)]
+    pub fit_segment: f64,
+    /// Parallel simplex restarts.
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    pub restarts: usize,
+    /// Simplex iterations per restart.
+    #[arg(long, value_name = "N", default_value_t = 400)]
+    pub max_iters: u64,
+    #[command(flatten)]
+    pub out: ReportArgs,
+}
+
+/// Welch window on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum WindowArg {
+    Hann,
+    Hamming,
+}
+
+fn read(path: &Path, read: &ReadArgs, cols: [&Option<ColumnSpec>; 3]) -> anyhow::Result<Channels> {
+    let mut o = read.csv_options();
+    for (i, c) in cols.iter().enumerate() {
+        if let Some(c) = c {
+            o.axes[i] = Some(c.clone());
+        }
+    }
+    let mut src = CsvSource::open(path, &o)?;
+    let mut ch =
+        Channels::from_source(&mut src).with_context(|| format!("reading {}", path.display()))?;
+    ch.label = path.display().to_string();
+    Ok(ch)
+}
+
+impl Args {
+    fn pairs(&self) -> anyhow::Result<Vec<Pair>> {
+        let fcols = [&self.floor_x, &self.floor_y, &self.floor_z];
+        let scols = [&self.seat_x, &self.seat_y, &self.seat_z];
+        let mut pairs = Vec::new();
+        if !self.logs.is_empty() {
+            if self.floor_z.is_none() || self.seat_z.is_none() {
+                bail!(
+                    "one-log mode needs --floor-z COL and --seat-z COL (and --floor-x/--seat-x, \
+                     --floor-y/--seat-y where recorded)"
+                );
+            }
+            // In one-log mode only the named columns are read per position.
+            for p in &self.logs {
+                let mut r = self.read.clone();
+                r.x = None;
+                r.y = None;
+                r.z = None;
+                let mut f = read(p, &r, fcols)?;
+                let mut s = read(p, &r, scols)?;
+                keep_named(&mut f, fcols);
+                keep_named(&mut s, scols);
+                f.label = format!("{} (floor)", p.display());
+                s.label = format!("{} (seat)", p.display());
+                pairs.push(Pair::new(f, s)?);
+            }
+        } else {
+            if self.floor.is_empty() {
+                bail!(
+                    "give --floor FLOOR.csv --seat SEAT.csv, or LOG.csv --floor-z COL --seat-z COL"
+                );
+            }
+            if self.floor.len() != self.seat.len() {
+                bail!(
+                    "{} floor logs but {} seat logs: give one seat log per floor log (runs pair up in order)",
+                    self.floor.len(),
+                    self.seat.len()
+                );
+            }
+            for (fp, sp) in self.floor.iter().zip(&self.seat) {
+                let f = read(fp, &self.read, fcols)?;
+                let s = read(sp, &self.read, scols)?;
+                pairs.push(Pair::new(f, s)?);
+            }
+        }
+        Ok(pairs)
+    }
+}
+
+/// In one-log mode keep only the axes whose column was named for the position.
+fn keep_named(ch: &mut Channels, cols: [&Option<ColumnSpec>; 3]) {
+    for (i, c) in cols.iter().enumerate() {
+        if c.is_none() {
+            ch.axes[i] = None;
+        }
+    }
+}
+
+/// Load a seat model by preset name or TOML path (retrofit syntax included).
+pub fn load_model(spec: &str) -> anyhow::Result<SeatModel> {
+    SeatModel::resolve(spec, Path::new("")).with_context(|| format!("seat model `{spec}`"))
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let pairs = args.pairs()?;
+    let mut analysis = args.eval.options(wbv::exposure::REFERENCE_DURATION_S)?;
+    analysis.history = args.out.report.is_some();
+    let spectral = SpectralOptions {
+        resolution_hz: args.resolution,
+        window: match args.window {
+            WindowArg::Hann => Window::Hann,
+            WindowArg::Hamming => Window::Hamming,
+        },
+        min_coherence: args.min_coherence,
+        ..Default::default()
+    };
+    if !(0.0..=1.0).contains(&args.min_coherence) {
+        bail!(
+            "--min-coherence must be within 0..1, got {}",
+            args.min_coherence
+        );
+    }
+    let opts = SeatTestOptions {
+        analysis,
+        spectral,
+        max_lag_s: args.max_lag,
+    };
+    let mut st = seat_test(&pairs, &opts)?;
+    if let Some(spec) = &args.fit {
+        let template = load_model(spec)?;
+        let name = args
+            .fit_out
+            .as_ref()
+            .and_then(|p| p.file_stem())
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "my-seat".into());
+        let fo = FitOptions {
+            mass_kg: args.mass.unwrap_or(f64::NAN),
+            max_fit_s: args.fit_seconds,
+            segment_s: args.fit_segment,
+            max_lag_s: args.max_lag,
+            restarts: args.restarts.max(1),
+            max_iters: args.max_iters.max(10),
+            free: args.free.clone(),
+            name,
+            spectral,
+            ..Default::default()
+        };
+        if pairs.len() > 1 {
+            st.warnings
+                .push("fit uses the first run only; the other runs are not fitted".into());
+        }
+        let f = fit(&pairs[0], &template, &fo)?;
+        for w in &f.warnings {
+            eprintln!("warning: {w}");
+        }
+        if let Some(out) = &args.fit_out {
+            if !f.converged {
+                bail!(
+                    "the fit did not converge (NRMSE {:.3}): not writing {} (raise --max-iters, \
+                     fix some parameters with --free, or use a longer record)",
+                    f.nrmse,
+                    out.display()
+                );
+            }
+            wbv::output::atomic_write_bytes(out, f.to_toml()?.as_bytes())
+                .with_context(|| format!("writing {}", out.display()))?;
+        }
+        st.fit = Some(f);
+    }
+    for w in &st.warnings {
+        eprintln!("warning: {w}");
+    }
+    if let Some(dir) = &args.out.report {
+        let index = wbv::report::seat_test::write_report(dir, &st)?;
+        eprintln!("report: {}", index.display());
+    }
+    let text = match args.out.format {
+        Format::Table => wbv::report::seat_test::table(&st),
+        Format::Json => wbv::report::to_json(&st)?,
+        Format::Csv => wbv::report::seat_test::summary_csv(&st),
+    };
+    emit(args.out.output.as_deref(), &text)
+}

@@ -1,0 +1,491 @@
+//! Renderers of a [`SeatTest`] (`wbv seat-test`): table, CSV and the
+//! self-contained HTML report (`--report DIR`: transmissibility on a log
+//! frequency axis, coherence, spectra, running r.m.s. of both signals, the
+//! fit), plus CSV/JSON files of every number drawn. Reads the result only;
+//! the numbers derived are for layout (axis ranges, trace decimation).
+
+use super::html::{color, decimate, esc, legend, page_head, perr};
+use super::{csv_field, to_json};
+use crate::error::{Error, Result};
+use crate::output::atomic_write_bytes;
+use crate::seat_test::SeatTest;
+use plotters::prelude::*;
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+/// Aligned text table of the result.
+pub fn table(st: &SeatTest) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "Seat test (ISO 10326-1): {} run(s), {} Hz, {:.1} s",
+        st.runs.count, st.floor.input.sample_rate_hz, st.floor.input.duration_s
+    );
+    let _ = writeln!(
+        o,
+        "{:<5} {:>8} {:>8} {:>10} {:>10} {:>9} {:>9} {:>10} {:>7}",
+        "axis", "SEAT", "VDV", "floor a_w", "seat a_w", "floor VDV", "seat VDV", "res. Hz", "peak"
+    );
+    for (axis, sf) in &st.seat_factor {
+        let fa = &st.floor.axes[axis].metrics;
+        let sa = &st.seat.axes[axis].metrics;
+        let tr = st.transmissibility.get(axis);
+        let _ = writeln!(
+            o,
+            "{:<5} {:>8.3} {:>8.3} {:>10.4} {:>10.4} {:>9.3} {:>9.3} {:>10} {:>7}",
+            axis,
+            sf,
+            st.vdv_ratio.get(axis).copied().unwrap_or(f64::NAN),
+            fa.aw,
+            sa.aw,
+            fa.vdv,
+            sa.vdv,
+            tr.and_then(|t| t.resonance_hz)
+                .map_or("-".into(), |f| format!("{f:.2}")),
+            tr.and_then(|t| t.peak)
+                .map_or("-".into(), |p| format!("{p:.2}")),
+        );
+    }
+    if st.runs.count > 1 {
+        let _ = writeln!(
+            o,
+            "runs: {} ({}); largest deviation from the mean: {}",
+            st.runs.count,
+            if st.runs.consistent {
+                "consistent within 5 %"
+            } else {
+                "NOT consistent within 5 %"
+            },
+            st.runs
+                .max_deviation_pct
+                .iter()
+                .map(|(a, d)| format!("{a} {d:.1} %"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    for (axis, t) in &st.transmissibility {
+        for n in &t.low_coherence_notes {
+            let _ = writeln!(o, "low coherence {axis}: {n}");
+        }
+    }
+    if let Some(a) = st.runs.runs.first().map(|r| &r.alignment) {
+        let _ = writeln!(
+            o,
+            "cross-correlation peak lag {:.4} s (includes the seat's dynamic delay; not applied)",
+            a.xcorr_peak_lag_s
+        );
+    }
+    if let Some(f) = &st.fit {
+        let _ = writeln!(
+            o,
+            "\nFit of `{}` at {} kg: NRMSE {:.4}{}, recorder delay {:.4} s ({:.2} samples), {} evaluations, {}",
+            f.template,
+            f.mass_kg,
+            f.nrmse,
+            f.nrmse_holdout
+                .map_or(String::new(), |h| format!(" (hold-out {h:.4})")),
+            f.lag_s,
+            f.lag_samples,
+            f.evaluations,
+            if f.converged { "converged" } else { "NOT converged" }
+        );
+        for p in &f.parameters {
+            let _ = writeln!(
+                o,
+                "  {:<30} {:>12.3} {:<6} +/- {}{}",
+                p.name,
+                p.value,
+                p.unit,
+                p.uncertainty.map_or("n/a".into(), |u| format!("{u:.3}")),
+                if p.at_bound { "  (at bound)" } else { "" }
+            );
+        }
+        let _ = writeln!(
+            o,
+            "  seat a_w,z predicted {:.4} vs measured {:.4} ({:+.2} %); VDV {:.3} vs {:.3} ({:+.2} %)",
+            f.predicted.aw_z,
+            f.measured.aw_z,
+            f.aw_error_pct,
+            f.predicted.vdv_z,
+            f.measured.vdv_z,
+            f.vdv_error_pct
+        );
+        if let Some(e) = f.transmissibility_error_pct {
+            let _ = writeln!(
+                o,
+                "  |H1| predicted vs measured (coherent band): {e:.1} % r.m.s."
+            );
+        }
+    }
+    for w in st
+        .warnings
+        .iter()
+        .chain(st.fit.iter().flat_map(|f| &f.warnings))
+    {
+        let _ = writeln!(o, "warning: {w}");
+    }
+    o
+}
+
+/// One CSV row per axis: SEAT, VDV ratio, a_w and VDV of both positions,
+/// resonance and peak, run consistency.
+pub fn summary_csv(st: &SeatTest) -> String {
+    let mut o = String::from(
+        "axis,seat_factor,vdv_ratio,floor_aw,seat_aw,floor_vdv,seat_vdv,resonance_hz,peak,runs,max_deviation_pct\n",
+    );
+    let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x}"));
+    for (axis, sf) in &st.seat_factor {
+        let fa = &st.floor.axes[axis].metrics;
+        let sa = &st.seat.axes[axis].metrics;
+        let tr = st.transmissibility.get(axis);
+        let _ = writeln!(
+            o,
+            "{axis},{sf},{},{},{},{},{},{},{},{},{}",
+            opt(st.vdv_ratio.get(axis).copied()),
+            fa.aw,
+            sa.aw,
+            fa.vdv,
+            sa.vdv,
+            opt(tr.and_then(|t| t.resonance_hz)),
+            opt(tr.and_then(|t| t.peak)),
+            st.runs.count,
+            opt(st.runs.max_deviation_pct.get(axis).copied()),
+        );
+    }
+    o
+}
+
+/// Every transmissibility point: `axis,freq_hz,h1,h2,coherence,phase_deg,...`.
+pub fn transmissibility_csv(st: &SeatTest) -> String {
+    let mut o =
+        String::from("axis,freq_hz,h1,h2,coherence,phase_deg,h1_random_error,floor_psd,seat_psd\n");
+    for (axis, t) in &st.transmissibility {
+        for p in &t.points {
+            let _ = writeln!(
+                o,
+                "{axis},{},{},{},{},{},{},{},{}",
+                p.freq_hz,
+                p.h1,
+                p.h2,
+                p.coherence,
+                p.phase_deg,
+                p.h1_random_error,
+                p.floor_psd,
+                p.seat_psd
+            );
+        }
+    }
+    o
+}
+
+/// Fitted parameters: `name,value,unit,uncertainty,lower,upper,at_bound`.
+pub fn fit_csv(st: &SeatTest) -> String {
+    let mut o = String::from("name,value,unit,uncertainty,lower,upper,at_bound\n");
+    if let Some(f) = &st.fit {
+        for p in &f.parameters {
+            let _ = writeln!(
+                o,
+                "{},{},{},{},{},{},{}",
+                csv_field(&p.name),
+                p.value,
+                csv_field(&p.unit),
+                p.uncertainty.map_or(String::new(), |u| u.to_string()),
+                p.lower,
+                p.upper,
+                p.at_bound
+            );
+        }
+    }
+    o
+}
+
+type Series = (String, Vec<(f64, f64)>);
+
+/// Line chart over a log frequency axis; `log_y` for spectra.
+fn freq_chart(
+    title: &str,
+    y_desc: &str,
+    series: &[Series],
+    log_y: bool,
+    hline: Option<f64>,
+) -> Result<String> {
+    let pts = || series.iter().flat_map(|s| s.1.iter());
+    let fmin = pts()
+        .map(|p| p.0)
+        .filter(|f| *f > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let fmax = pts().map(|p| p.0).fold(0.0, f64::max);
+    if !(fmin.is_finite() && fmax > fmin) {
+        return Err(Error::input(format!("chart `{title}`: no points to draw")));
+    }
+    let ys = || {
+        pts()
+            .map(|p| p.1)
+            .filter(|y| y.is_finite() && (!log_y || *y > 0.0))
+    };
+    let ymax = ys().fold(f64::MIN, f64::max).max(hline.unwrap_or(f64::MIN));
+    let ymin = ys().fold(f64::MAX, f64::min);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, 380)).into_drawing_area();
+        root.fill(&WHITE).map_err(perr)?;
+        let mut b = ChartBuilder::on(&root);
+        b.caption(title, ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(64);
+        macro_rules! body {
+            ($chart:expr) => {{
+                let mut chart = $chart;
+                chart
+                    .configure_mesh()
+                    .x_desc("frequency (Hz)")
+                    .y_desc(y_desc)
+                    .draw()
+                    .map_err(perr)?;
+                if let Some(h) = hline {
+                    chart
+                        .draw_series(DashedLineSeries::new(
+                            vec![(fmin, h), (fmax, h)],
+                            4,
+                            4,
+                            BLACK.mix(0.5).stroke_width(1),
+                        ))
+                        .map_err(perr)?;
+                }
+                for (i, (name, p)) in series.iter().enumerate() {
+                    let col = color(i);
+                    let line: Vec<(f64, f64)> = p
+                        .iter()
+                        .copied()
+                        .filter(|q| q.0 > 0.0 && q.1.is_finite() && (!log_y || q.1 > 0.0))
+                        .collect();
+                    chart
+                        .draw_series(LineSeries::new(line, col.stroke_width(2)))
+                        .map_err(perr)?
+                        .label(name.clone())
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 14, y)], col.stroke_width(2))
+                        });
+                }
+                legend(&mut chart)?;
+            }};
+        }
+        if log_y {
+            body!(b
+                .build_cartesian_2d(
+                    (fmin..fmax).log_scale(),
+                    (ymin.max(ymax * 1e-9)..ymax * 2.0).log_scale()
+                )
+                .map_err(perr)?);
+        } else {
+            body!(b
+                .build_cartesian_2d((fmin..fmax).log_scale(), 0f64..(ymax * 1.1).max(1e-9))
+                .map_err(perr)?);
+        }
+        root.present().map_err(perr)?;
+    }
+    Ok(svg)
+}
+
+/// 1 s running r.m.s. of floor and seat z over time.
+fn running_svg(st: &SeatTest) -> Result<Option<String>> {
+    let get = |a: &crate::analysis::Analysis| {
+        a.axes
+            .get("z")
+            .and_then(|r| r.running_rms_1s.as_ref())
+            .map(|h| decimate(h))
+    };
+    let (Some(f), Some(s)) = (get(&st.floor), get(&st.seat)) else {
+        return Ok(None);
+    };
+    let tmax = f.last().map_or(1.0, |p| p.0).max(1.0 / 60.0);
+    let ymax = f.iter().chain(&s).map(|p| p.1).fold(0.1, f64::max) * 1.1;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, 340)).into_drawing_area();
+        root.fill(&WHITE).map_err(perr)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption("running r.m.s. (linear, 1 s; Wk, z)", ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(56)
+            .build_cartesian_2d(0f64..tmax, 0f64..ymax)
+            .map_err(perr)?;
+        chart
+            .configure_mesh()
+            .x_desc("time (min)")
+            .y_desc("a_w(t) (m/s^2)")
+            .draw()
+            .map_err(perr)?;
+        for (i, (name, p)) in [("floor z", f), ("seat z", s)].into_iter().enumerate() {
+            let col = color(i);
+            chart
+                .draw_series(LineSeries::new(p, col.stroke_width(1)))
+                .map_err(perr)?
+                .label(name)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 14, y)], col.stroke_width(2))
+                });
+        }
+        legend(&mut chart)?;
+        root.present().map_err(perr)?;
+    }
+    Ok(Some(svg))
+}
+
+/// Chart ids of the report (tests look for them).
+pub const CHARTS: [&str; 4] = ["transmissibility", "coherence", "spectra", "running"];
+
+/// Render the HTML page.
+///
+/// # Errors
+/// Chart backend errors.
+pub fn render_html(st: &SeatTest) -> Result<String> {
+    let mut h = page_head("Seat test (ISO 10326-1)");
+    let _ = writeln!(
+        h,
+        "<p class=\"note\">Generated by wbv {}. Data files: <a href=\"summary.csv\">summary.csv</a>, <a href=\"transmissibility.csv\">transmissibility.csv</a>, <a href=\"fit.csv\">fit.csv</a>, <a href=\"results.json\">results.json</a>.</p>",
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(
+        h,
+        "<p class=\"note\">Floor: {} — seat: {} — {:.0} s at {} Hz, {} run(s).</p>",
+        esc(&st.floor.input.path),
+        esc(&st.seat.input.path),
+        st.floor.input.duration_s,
+        st.floor.input.sample_rate_hz,
+        st.runs.count
+    );
+    h.push_str("<table><tr><th>axis</th><th>SEAT</th><th>VDV ratio</th><th>floor a<sub>w</sub></th><th>seat a<sub>w</sub></th><th>resonance Hz</th><th>peak</th></tr>\n");
+    for (axis, sf) in &st.seat_factor {
+        let tr = st.transmissibility.get(axis);
+        let _ = writeln!(
+            h,
+            "<tr><td class=\"l\">{axis}</td><td>{sf:.3}</td><td>{}</td><td>{:.4}</td><td>{:.4}</td><td>{}</td><td>{}</td></tr>",
+            st.vdv_ratio.get(axis).map_or("-".into(), |v| format!("{v:.3}")),
+            st.floor.axes[axis].metrics.aw,
+            st.seat.axes[axis].metrics.aw,
+            tr.and_then(|t| t.resonance_hz).map_or("-".into(), |f| format!("{f:.2}")),
+            tr.and_then(|t| t.peak).map_or("-".into(), |p| format!("{p:.2}")),
+        );
+    }
+    h.push_str("</table>\n<ul>\n");
+    for w in st
+        .warnings
+        .iter()
+        .chain(st.fit.iter().flat_map(|f| &f.warnings))
+    {
+        let _ = writeln!(h, "<li class=\"note\">{}</li>", esc(w));
+    }
+    for t in st.transmissibility.values() {
+        for n in &t.low_coherence_notes {
+            let _ = writeln!(h, "<li class=\"note\">low coherence: {}</li>", esc(n));
+        }
+    }
+    h.push_str("</ul>\n");
+    if let Some(f) = &st.fit {
+        let _ = writeln!(
+            h,
+            "<h2>Calibrated model ({})</h2><p class=\"note\">{} at {} kg; NRMSE {:.4}; recorder delay {:.4} s; {} evaluations; {}.</p>",
+            esc(&f.template),
+            esc(&f.objective),
+            f.mass_kg,
+            f.nrmse,
+            f.lag_s,
+            f.evaluations,
+            if f.converged { "converged" } else { "not converged" }
+        );
+        h.push_str("<table><tr><th>parameter</th><th>value</th><th>unit</th><th>± 1σ</th></tr>\n");
+        for p in &f.parameters {
+            let _ = writeln!(
+                h,
+                "<tr><td class=\"l\">{}</td><td>{:.3}</td><td>{}</td><td>{}</td></tr>",
+                esc(&p.name),
+                p.value,
+                esc(&p.unit),
+                p.uncertainty.map_or("n/a".into(), |u| format!("{u:.3}"))
+            );
+        }
+        let _ = writeln!(
+            h,
+            "</table><p class=\"note\">seat a<sub>w,z</sub> predicted {:.4} vs measured {:.4} ({:+.2} %).</p>",
+            f.predicted.aw_z, f.measured.aw_z, f.aw_error_pct
+        );
+    }
+    let mut tr_series: Vec<Series> = Vec::new();
+    let mut coh: Vec<Series> = Vec::new();
+    let mut psd: Vec<Series> = Vec::new();
+    let mut min_coh = 0.8;
+    for (axis, t) in &st.transmissibility {
+        min_coh = t.min_coherence;
+        tr_series.push((
+            format!("|H1| {axis}"),
+            t.points.iter().map(|p| (p.freq_hz, p.h1)).collect(),
+        ));
+        tr_series.push((
+            format!("|H2| {axis}"),
+            t.points.iter().map(|p| (p.freq_hz, p.h2)).collect(),
+        ));
+        coh.push((
+            format!("coherence {axis}"),
+            t.points.iter().map(|p| (p.freq_hz, p.coherence)).collect(),
+        ));
+        if axis == "z" {
+            psd.push((
+                "floor z".into(),
+                t.points.iter().map(|p| (p.freq_hz, p.floor_psd)).collect(),
+            ));
+            psd.push((
+                "seat z".into(),
+                t.points.iter().map(|p| (p.freq_hz, p.seat_psd)).collect(),
+            ));
+        }
+    }
+    if let Some(f) = &st.fit {
+        tr_series.push((
+            format!("|H1| z, fitted {}", f.template),
+            f.transmissibility
+                .iter()
+                .map(|p| (p.freq_hz, p.h1_predicted))
+                .collect(),
+        ));
+    }
+    let charts = [
+        (CHARTS[0], freq_chart("Transmissibility seat / floor", "|H|", &tr_series, false, Some(1.0))?, "H1 = G_fs/G_ff and H2 = G_ss/G_sf (Welch); the fitted model's H1 where a fit was run."),
+        (CHARTS[1], freq_chart("Coherence floor -> seat", "gamma^2", &coh, false, Some(min_coh))?, "Below the dashed line H1 is not trusted (friction, nonlinearity, cross-axis input or noise)."),
+        (CHARTS[2], freq_chart("Acceleration spectral density (z)", "PSD ((m/s^2)^2/Hz)", &psd, true, None)?, "Welch auto spectra of the floor and seat z."),
+    ];
+    for (id, svg, cap) in &charts {
+        let _ = writeln!(h, "<figure class=\"chart\" id=\"{id}\">{svg}<figcaption class=\"note\">{}</figcaption></figure>", esc(cap));
+    }
+    if let Some(svg) = running_svg(st)? {
+        let _ = writeln!(h, "<figure class=\"chart\" id=\"{}\">{svg}<figcaption class=\"note\">1 s running r.m.s. (ISO 2631-1 eq. (2)), each point the maximum of its bin.</figcaption></figure>", CHARTS[3]);
+    }
+    h.push_str("</body></html>\n");
+    Ok(h)
+}
+
+/// Write `index.html`, `summary.csv`, `transmissibility.csv`, `fit.csv`,
+/// `results.json` (and `fitted-seat.toml` with a fit) into `dir`.
+///
+/// # Errors
+/// [`Error::Io`] for directory or file errors; chart errors.
+pub fn write_report(dir: &Path, st: &SeatTest) -> Result<PathBuf> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let html = render_html(st)?;
+    atomic_write_bytes(&dir.join("results.json"), to_json(st)?.as_bytes())?;
+    atomic_write_bytes(&dir.join("summary.csv"), summary_csv(st).as_bytes())?;
+    atomic_write_bytes(
+        &dir.join("transmissibility.csv"),
+        transmissibility_csv(st).as_bytes(),
+    )?;
+    atomic_write_bytes(&dir.join("fit.csv"), fit_csv(st).as_bytes())?;
+    if let Some(f) = &st.fit {
+        atomic_write_bytes(&dir.join("fitted-seat.toml"), f.to_toml()?.as_bytes())?;
+    }
+    let index = dir.join("index.html");
+    atomic_write_bytes(&index, html.as_bytes())?;
+    Ok(index)
+}

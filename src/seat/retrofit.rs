@@ -1,0 +1,193 @@
+//! Retrofit composition: a cushion stage put on a (calibrated) seat
+//! suspension, `CUSHION@BASE` wherever a seat is named.
+//!
+//! * `BASE`: a preset or a seat TOML (typically the one `wbv seat-test
+//!   --fit ... --fit-out my-seat.toml` wrote). Its suspension stage (with its
+//!   friction) is kept; a cushion it has is replaced.
+//! * `CUSHION`: `qzs-cushion` (the paper's QZS cushion, Table 1, zeta 5 %),
+//!   `damped-qzs-cushion` (with the dedicated damper of Fig. 14, zeta 0.15),
+//!   `foam` (the identified stock foam), any other preset with a cushion, or
+//!   a seat TOML whose `[cushion]` is taken.
+//!
+//! The result is a two-stage model (paper eqs. (2), (6)): cushion between
+//! the operator and the suspension moving mass m2, the suspension between m2
+//! and the floor. m2 is the base's `suspension_mass_kg` when it has one;
+//! a single-stage base fitted with the operator mass alone does not know it,
+//! and [`DEFAULT_SUSPENSION_MASS_KG`] (the presets' 7 kg, docs/seat-models.md)
+//! is used and stated in the description. Set `suspension_mass_kg` in the
+//! base TOML to override it.
+
+use super::SeatModel;
+use crate::error::{Error, Result};
+use std::path::Path;
+
+/// Suspension moving mass used when the base seat has none, kg (the
+/// presets' value; paper Fig. 15 bounds it below 6.9 kg, see docs/seat-models.md).
+pub const DEFAULT_SUSPENSION_MASS_KG: f64 = 7.0;
+
+/// Cushion names that are not presets themselves: (alias, preset holding the cushion).
+const CUSHION_ALIASES: &[(&str, &str)] =
+    &[("damped-qzs-cushion", "damped-qzs"), ("foam", "stock-foam")];
+
+impl SeatModel {
+    /// Resolve a seat name: a preset, a `.toml` file (relative paths from
+    /// `base_dir`), or `CUSHION@BASE` (see [`crate::seat::retrofit`]).
+    ///
+    /// # Errors
+    /// Unknown names (listing valid ones), unreadable or invalid files, a
+    /// base without a suspension, a cushion source without a cushion.
+    pub fn resolve(spec: &str, base_dir: &Path) -> Result<SeatModel> {
+        let spec = spec.trim();
+        if let Some((cushion, base)) = spec.split_once('@') {
+            let base_model = Self::resolve_plain(base, base_dir)?;
+            let cushion_model = match CUSHION_ALIASES.iter().find(|(a, _)| *a == cushion.trim()) {
+                Some((_, preset)) => SeatModel::preset(preset)?,
+                None => Self::resolve_plain(cushion, base_dir)?,
+            };
+            return retrofit(&cushion_model, &base_model, &short_name(spec));
+        }
+        Self::resolve_plain(spec, base_dir)
+    }
+
+    fn resolve_plain(spec: &str, base_dir: &Path) -> Result<SeatModel> {
+        let spec = spec.trim();
+        if spec.ends_with(".toml") {
+            let p = Path::new(spec);
+            let p = if p.is_absolute() {
+                p.to_path_buf()
+            } else {
+                base_dir.join(p)
+            };
+            SeatModel::from_toml_file(&p)
+        } else {
+            SeatModel::preset(spec).map_err(|e| match e {
+                Error::Unknown {
+                    what,
+                    name,
+                    mut valid,
+                } => {
+                    valid.extend(
+                        CUSHION_ALIASES
+                            .iter()
+                            .map(|(a, _)| format!("{a} (as CUSHION@SEAT)")),
+                    );
+                    valid.push("FILE.toml".into());
+                    valid.push("CUSHION@SEAT".into());
+                    Error::Unknown { what, name, valid }
+                }
+                e => e,
+            })
+        }
+    }
+}
+
+/// `qzs-cushion@dir/my-seat.toml` -> `qzs-cushion@my-seat`.
+fn short_name(spec: &str) -> String {
+    spec.split('@')
+        .map(|part| {
+            let p = Path::new(part.trim());
+            if part.trim().ends_with(".toml") {
+                p.file_stem()
+                    .map_or(part.to_string(), |s| s.to_string_lossy().into_owned())
+            } else {
+                part.trim().to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("@")
+}
+
+/// Put the cushion stage of `cushion_src` on the suspension of `base`.
+///
+/// # Errors
+/// [`Error::Config`] if `base` has no suspension stage or `cushion_src` no
+/// cushion stage.
+pub fn retrofit(cushion_src: &SeatModel, base: &SeatModel, name: &str) -> Result<SeatModel> {
+    let suspension = base.suspension.clone().ok_or_else(|| {
+        Error::config(
+            base.name(),
+            "suspension",
+            "a retrofit base (right of `@`) needs a [suspension] stage to put the cushion on",
+        )
+    })?;
+    let cushion = cushion_src.cushion.clone().ok_or_else(|| {
+        Error::config(
+            cushion_src.name(),
+            "cushion",
+            "a retrofit cushion (left of `@`) needs a [cushion] stage",
+        )
+    })?;
+    let (m2, m2_note) = match base.suspension_mass_kg {
+        Some(m) => (m, format!("m2 = {m} kg from `{}`", base.name())),
+        None => (
+            DEFAULT_SUSPENSION_MASS_KG,
+            format!("m2 = {DEFAULT_SUSPENSION_MASS_KG} kg assumed (the base has none)"),
+        ),
+    };
+    let m = SeatModel {
+        name: name.to_string(),
+        description: format!(
+            "cushion of `{}` on the suspension of `{}` (two-stage, paper eqs. (2), (6)); {m2_note}",
+            cushion_src.name(),
+            base.name()
+        ),
+        reference_mass_kg: base.reference_mass_kg,
+        suspension_mass_kg: Some(m2),
+        cushion: Some(cushion),
+        suspension: Some(suspension),
+        fit: None,
+    };
+    m.validate(name)?;
+    Ok(m)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn qzs_cushion_on_universal_equals_qzs_preset() {
+        // The qzs preset is by construction the QZS cushion on the universal
+        // suspension with m2 = 7 kg: the composition must reproduce it.
+        let m = SeatModel::resolve("qzs-cushion@universal", Path::new(".")).unwrap();
+        let q = SeatModel::preset("qzs").unwrap();
+        assert_eq!(m.cushion, q.cushion);
+        assert_eq!(m.suspension, q.suspension);
+        assert_eq!(m.suspension_mass_kg, Some(7.0));
+        assert_eq!(m.name, "qzs-cushion@universal");
+        let d = SeatModel::resolve("damped-qzs-cushion@universal", Path::new(".")).unwrap();
+        assert_eq!(d.cushion, SeatModel::preset("damped-qzs").unwrap().cushion);
+        let f = SeatModel::resolve("foam@universal", Path::new(".")).unwrap();
+        assert_eq!(f.cushion, SeatModel::preset("stock-foam").unwrap().cushion);
+    }
+
+    #[test]
+    fn replaces_cushion_and_keeps_m2_of_two_stage_base() {
+        let m = SeatModel::resolve("qzs-cushion@stock-foam", Path::new(".")).unwrap();
+        assert_eq!(m.cushion, SeatModel::preset("qzs").unwrap().cushion);
+        assert_eq!(
+            m.suspension,
+            SeatModel::preset("stock-foam").unwrap().suspension
+        );
+    }
+
+    #[test]
+    fn bad_compositions_are_errors() {
+        let e = SeatModel::resolve("universal@universal", Path::new("."))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("needs a [cushion]"), "{e}");
+        let e = SeatModel::resolve("qzs-cushion@qzs-cushion", Path::new("."))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("needs a [suspension]"), "{e}");
+        let e = SeatModel::resolve("nope", Path::new("."))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("CUSHION@SEAT"), "{e}");
+        assert_eq!(
+            short_name("qzs-cushion@dir/my-seat.toml"),
+            "qzs-cushion@my-seat"
+        );
+    }
+}
