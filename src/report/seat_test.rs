@@ -293,7 +293,7 @@ fn freq_chart(
 fn running_svg(st: &SeatTest) -> Result<Option<String>> {
     let get = |a: &crate::analysis::Analysis| {
         a.axes
-            .get("z")
+            .get(&crate::signal::Axis::Z)
             .and_then(|r| r.running_rms_1s.as_ref())
             .map(|h| decimate(h))
     };
@@ -432,7 +432,7 @@ pub fn render_html(st: &SeatTest) -> Result<String> {
             format!("coherence {axis}"),
             t.points.iter().map(|p| (p.freq_hz, p.coherence)).collect(),
         ));
-        if axis == "z" {
+        if *axis == crate::signal::Axis::Z {
             psd.push((
                 "floor z".into(),
                 t.points.iter().map(|p| (p.freq_hz, p.floor_psd)).collect(),

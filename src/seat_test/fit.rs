@@ -945,7 +945,7 @@ pub fn fit(pair: &Pair, template: &SeatModel, o: &FitOptions) -> Result<Fit> {
     let aopts = AnalysisOptions::default();
     let metrics = |sig: &[f64], floor_aw: f64| -> Result<SeatTopMetrics> {
         let a = analyze_source(&mut Record::z_only(pair.fs, sig.to_vec()), &aopts, None)?;
-        let z = &a.axes["z"].metrics;
+        let z = &a.axes[&Axis::Z].metrics;
         Ok(SeatTopMetrics {
             aw_z: z.aw,
             vdv_z: z.vdv,
@@ -953,7 +953,7 @@ pub fn fit(pair: &Pair, template: &SeatModel, o: &FitOptions) -> Result<Fit> {
         })
     };
     let floor_a = analyze_source(&mut Record::z_only(pair.fs, f.to_vec()), &aopts, None)?;
-    let floor_aw = floor_a.axes["z"].metrics.aw;
+    let floor_aw = floor_a.axes[&Axis::Z].metrics.aw;
     let measured = metrics(s, floor_aw)?;
     let predicted = metrics(&full, floor_aw)?;
     let pred_cs = CrossSpectra::estimate(pair.fs, &[(&data.u, &full)], &o.spectral)?;

@@ -53,8 +53,8 @@ impl Default for SeatTestOptions {
 #[derive(Debug, Clone, Serialize)]
 pub struct Run {
     pub label: String,
-    pub seat_factor: BTreeMap<String, f64>,
-    pub vdv_ratio: BTreeMap<String, f64>,
+    pub seat_factor: BTreeMap<Axis, f64>,
+    pub vdv_ratio: BTreeMap<Axis, f64>,
     pub alignment: Alignment,
     pub notes: Vec<String>,
 }
@@ -64,7 +64,7 @@ pub struct Run {
 pub struct RunSummary {
     pub count: usize,
     /// Largest deviation of a run's SEAT from the mean, % per axis.
-    pub max_deviation_pct: BTreeMap<String, f64>,
+    pub max_deviation_pct: BTreeMap<Axis, f64>,
     /// Every run within +/-5 % of the mean on every axis.
     pub consistent: bool,
     pub clause: String,
@@ -79,11 +79,11 @@ pub struct SeatTest {
     /// ISO 2631-1 evaluation of the seat pad (first run).
     pub seat: Analysis,
     /// SEAT per axis (mean over runs).
-    pub seat_factor: BTreeMap<String, f64>,
+    pub seat_factor: BTreeMap<Axis, f64>,
     /// VDV seat / VDV floor per axis (mean over runs).
-    pub vdv_ratio: BTreeMap<String, f64>,
+    pub vdv_ratio: BTreeMap<Axis, f64>,
     /// Measured transmissibility per axis (runs pooled).
-    pub transmissibility: BTreeMap<String, Transmissibility>,
+    pub transmissibility: BTreeMap<Axis, Transmissibility>,
     pub runs: RunSummary,
     pub warnings: Vec<String>,
     /// Calibrated seat model (with `--fit`).
@@ -125,9 +125,9 @@ pub fn seat_test(pairs: &[Pair], opts: &SeatTestOptions) -> Result<SeatTest> {
                     p.label
                 )));
             }
-            sf.insert(axis.clone(), sr.metrics.aw / fr.metrics.aw);
+            sf.insert(*axis, sr.metrics.aw / fr.metrics.aw);
             if fr.metrics.vdv > 0.0 {
-                vr.insert(axis.clone(), sr.metrics.vdv / fr.metrics.vdv);
+                vr.insert(*axis, sr.metrics.vdv / fr.metrics.vdv);
             }
         }
         runs.push(Run {
@@ -141,7 +141,7 @@ pub fn seat_test(pairs: &[Pair], opts: &SeatTestOptions) -> Result<SeatTest> {
             analyses = Some((fa, sa));
         }
     }
-    let mean = |get: &dyn Fn(&Run) -> &BTreeMap<String, f64>| {
+    let mean = |get: &dyn Fn(&Run) -> &BTreeMap<Axis, f64>| {
         let mut m = BTreeMap::new();
         for axis in get(&runs[0]).keys() {
             let vals: Vec<f64> = runs
@@ -150,7 +150,7 @@ pub fn seat_test(pairs: &[Pair], opts: &SeatTestOptions) -> Result<SeatTest> {
                 .copied()
                 .collect();
             if vals.len() == runs.len() {
-                m.insert(axis.clone(), vals.iter().sum::<f64>() / vals.len() as f64);
+                m.insert(*axis, vals.iter().sum::<f64>() / vals.len() as f64);
             }
         }
         m
@@ -163,7 +163,7 @@ pub fn seat_test(pairs: &[Pair], opts: &SeatTestOptions) -> Result<SeatTest> {
             .iter()
             .map(|r| (r.seat_factor[axis] / m - 1.0).abs() * 100.0)
             .fold(0.0, f64::max);
-        max_dev.insert(axis.clone(), d);
+        max_dev.insert(*axis, d);
     }
     let consistent = max_dev
         .values()
@@ -200,7 +200,7 @@ pub fn seat_test(pairs: &[Pair], opts: &SeatTestOptions) -> Result<SeatTest> {
                 tr.segments, tr.resolution_hz
             ));
         }
-        transmissibility.insert(ax.name().to_string(), tr);
+        transmissibility.insert(ax, tr);
     }
     let (floor, seat) = analyses.ok_or_else(|| Error::input("seat test: no runs"))?;
     Ok(SeatTest {
