@@ -33,7 +33,7 @@ pub fn table(st: &SeatTest) -> String {
         let _ = writeln!(
             o,
             "{:<5} {:>8.3} {:>8.3} {:>10.4} {:>10.4} {:>9.3} {:>9.3} {:>10} {:>7}",
-            axis,
+            axis.name(),
             sf,
             st.vdv_ratio.get(axis).copied().unwrap_or(f64::NAN),
             fa.aw,

@@ -124,19 +124,19 @@ pub fn retrofit(cushion_src: &SeatModel, base: &SeatModel, name: &str) -> Result
             format!("m2 = {DEFAULT_SUSPENSION_MASS_KG} kg assumed (the base has none)"),
         ),
     };
-    let m = SeatModel {
-        name: name.to_string(),
-        description: format!(
-            "cushion of `{}` on the suspension of `{}` (two-stage, paper eqs. (2), (6)); {m2_note}",
-            cushion_src.name(),
-            base.name()
-        ),
-        reference_mass_kg: base.reference_mass_kg,
-        suspension_mass_kg: Some(m2),
-        cushion: Some(cushion),
-        suspension: Some(suspension),
-        fit: None,
-    };
+    // Built from the base (not a struct literal) so fields added to
+    // SeatModel later keep the base's values.
+    let mut m = base.clone();
+    m.name = name.to_string();
+    m.description = format!(
+        "cushion of `{}` on the suspension of `{}` (two-stage, paper eqs. (2), (6)); {m2_note}",
+        cushion_src.name(),
+        base.name()
+    );
+    m.suspension_mass_kg = Some(m2);
+    m.cushion = Some(cushion);
+    m.suspension = Some(suspension);
+    m.fit = None;
     m.validate(name)?;
     Ok(m)
 }
