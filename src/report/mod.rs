@@ -12,6 +12,7 @@ pub mod daily;
 pub mod fleet;
 pub mod html;
 pub mod schema;
+pub mod seat_test;
 pub mod text;
 pub mod transmissibility;
 
