@@ -60,6 +60,9 @@ pub struct AnalysisOptions {
     pub history: bool,
     /// Action/limit values.
     pub limits: Limits,
+    /// Keep the energies of consecutive segments of this length, s (for the
+    /// sampling uncertainty of `wbv assess`); None: not kept.
+    pub segment_s: Option<f64>,
 }
 
 impl Default for AnalysisOptions {
@@ -74,6 +77,7 @@ impl Default for AnalysisOptions {
             spectrum: false,
             history: false,
             limits: Limits::default(),
+            segment_s: None,
         }
     }
 }
@@ -119,6 +123,9 @@ pub struct AxisResult {
     /// 1 s linear running r.m.s., one value per second (only with history).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub running_rms_1s: Option<Vec<f32>>,
+    /// Energies of consecutive segments (only with `segment_s`).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub segments: Option<crate::metrics::Segments>,
     /// 1/3-octave spectrum (only with `spectrum`).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub spectrum: Option<BandSpectrum>,
@@ -317,6 +324,16 @@ impl AnalysisSink {
             if opts.history {
                 acc = acc.with_history();
             }
+            if let Some(l) = opts.segment_s {
+                if !(l.is_finite() && l > 0.0) {
+                    return Err(Error::Argument {
+                        what: "segment length".into(),
+                        value: l.to_string(),
+                        message: "must be a positive number of seconds".into(),
+                    });
+                }
+                acc = acc.with_segments(l);
+            }
             chains[i] = Some(Chain {
                 filter,
                 acc,
@@ -403,6 +420,7 @@ impl AnalysisSink {
                     k: opts.k[i],
                     advisories: metrics.advisories(),
                     running_rms_1s: chain.acc.history().map(|h| h.to_vec()),
+                    segments: chain.acc.segments().cloned(),
                     spectrum,
                     metrics,
                     weighting_max_deviation_db: chain.deviation_db,

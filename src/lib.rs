@@ -35,6 +35,7 @@
 #![allow(clippy::needless_range_loop)] // per-axis loops index parallel [_; 3] arrays
 
 pub mod analysis;
+pub mod assess;
 pub mod compare;
 pub mod error;
 pub mod exposure;

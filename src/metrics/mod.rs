@@ -71,6 +71,29 @@ pub struct AxisAccumulator {
     mtvv_exp: f64,
     mtvv_exp_at: u64,
     history: Option<Vec<f32>>,
+    segments: Option<SegmentAccumulator>,
+}
+
+/// Energies of consecutive, non-overlapping segments of the weighted signal
+/// (for the sampling uncertainty of ISO/TS 22704, see `crate::assess::uncertainty`).
+/// A trailing part shorter than a segment is left out.
+#[derive(Debug, Clone, Serialize, serde::Deserialize, PartialEq)]
+pub struct Segments {
+    /// Segment length, s.
+    pub length_s: f64,
+    /// Mean square of the weighted acceleration per segment, (m/s^2)^2.
+    pub mean_square: Vec<f64>,
+    /// Fourth-power dose per segment, sum of a_w(t)^4 dt, m^4/s^7 (VDV^4 of the segment).
+    pub dose4: Vec<f64>,
+}
+
+#[derive(Debug, Clone)]
+struct SegmentAccumulator {
+    len: u64,
+    n: u64,
+    sq: f64,
+    q4: f64,
+    out: Segments,
 }
 
 /// Metrics of one axis (ISO 2631-1 clause 6). Accelerations in m/s^2, VDV in
@@ -148,7 +171,37 @@ impl AxisAccumulator {
             mtvv_exp: 0.0,
             mtvv_exp_at: 0,
             history: None,
+            segments: None,
         }
+    }
+
+    /// Also keep the energies of consecutive segments of `length_s` seconds.
+    ///
+    /// # Panics
+    /// If `length_s` is not positive and finite (callers validate first).
+    pub fn with_segments(mut self, length_s: f64) -> Self {
+        assert!(
+            length_s.is_finite() && length_s > 0.0,
+            "AxisAccumulator: bad segment length {length_s}"
+        );
+        let len = ((length_s * self.fs).round() as u64).max(1);
+        self.segments = Some(SegmentAccumulator {
+            len,
+            n: 0,
+            sq: 0.0,
+            q4: 0.0,
+            out: Segments {
+                length_s: len as f64 / self.fs,
+                mean_square: Vec::new(),
+                dose4: Vec::new(),
+            },
+        });
+        self
+    }
+
+    /// The completed segments, if requested.
+    pub fn segments(&self) -> Option<&Segments> {
+        self.segments.as_ref().map(|s| &s.out)
     }
 
     /// Also keep the linear running r.m.s. once per second (for plots).
@@ -187,6 +240,18 @@ impl AxisAccumulator {
             let w2 = w * w;
             self.sum_sq += w2;
             self.sum_4 += w2 * w2;
+            if let Some(sg) = self.segments.as_mut() {
+                sg.sq += w2;
+                sg.q4 += w2 * w2;
+                sg.n += 1;
+                if sg.n == sg.len {
+                    sg.out.mean_square.push(sg.sq / sg.n as f64);
+                    sg.out.dose4.push(sg.q4 / self.fs);
+                    sg.n = 0;
+                    sg.sq = 0.0;
+                    sg.q4 = 0.0;
+                }
+            }
             let aw_abs = w.abs();
             if aw_abs > self.peak {
                 self.peak = aw_abs;
@@ -344,6 +409,32 @@ mod tests {
         assert!((m.evdv - 1.4 * rms * secs.powf(0.25)).abs() < 1e-12);
         // exponential running r.m.s. of a steady sine approaches the r.m.s. (ripple at 2f)
         assert!((m.mtvv_exponential / rms - 1.0).abs() < 0.05);
+    }
+
+    #[test]
+    fn segments_sum_to_the_whole() {
+        // 25 s of a 4 Hz sine whose amplitude doubles after 10 s, segments of 5 s:
+        // 5 whole segments, mean squares a^2/2, and the doses add up to VDV^4
+        let fs = 200.0;
+        let mut x = sine(fs, 4.0, 1.0, 25.0);
+        for v in &mut x[2000..] {
+            *v *= 2.0;
+        }
+        let mut acc = AxisAccumulator::new(fs, 1.0).with_segments(5.0);
+        // block boundaries do not matter
+        for c in x.chunks(333) {
+            acc.push(c, c);
+        }
+        let s = acc.segments().unwrap().clone();
+        assert_eq!(s.mean_square.len(), 5);
+        assert_eq!(s.length_s, 5.0);
+        for (i, ms) in s.mean_square.iter().enumerate() {
+            let a = if i < 2 { 1.0 } else { 2.0 };
+            assert!((ms / (a * a / 2.0) - 1.0).abs() < 1e-12, "{i}: {ms}");
+        }
+        let m = acc.finish(RunningMethod::Linear).unwrap();
+        let total: f64 = s.dose4.iter().sum();
+        assert!((total / m.vdv.powi(4) - 1.0).abs() < 1e-12);
     }
 
     #[test]

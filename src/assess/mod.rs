@@ -1,0 +1,545 @@
+//! Occupational exposure assessment of one worker's day (`wbv assess`):
+//! the assessment file ([`file`]) is validated whole, each operation is
+//! evaluated (a log through [`crate::analysis`], or typed-in magnitudes),
+//! the day is combined by [`crate::exposure::daily`] (2002/44/EC Annex B,
+//! UK CVWR 2005 Schedule 2) and its uncertainty propagated
+//! ([`uncertainty`], ISO/TS 22704:2022 / GUM), ending in a decision against
+//! the EAV and ELV. Renderers read [`Assessment`]; nothing here formats.
+
+pub mod file;
+pub mod uncertainty;
+
+use crate::analysis::{analyze_source_threaded, Analysis, AnalysisOptions};
+use crate::error::{Error, Result};
+use crate::exposure::{
+    self, AxisExposureInput, CombinationRule, Exposure, Limits, Operation, K_HEALTH,
+};
+use crate::metrics::EVDV_FACTOR;
+use crate::signal::{Axis, CsvSource};
+use file::{AssessmentFile, DurationSource, Metadata, OperationInput, UncertaintySettings};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use uncertainty::{Budget, OpTerm, Outcome, SegmentStats};
+
+/// Shortest measurement taken as representative of an operation, s.
+pub const DEFAULT_MIN_MEASURED_S: f64 = 600.0;
+/// The same for impulsive vibration (an ISO 2631-1 6.3.3 or 6.2.1 advisory), s.
+pub const DEFAULT_MIN_MEASURED_IMPULSIVE_S: f64 = 1800.0;
+/// Source of the representativeness criterion, printed in reports.
+pub const REPRESENTATIVE_SOURCE: &str = "a measurement is taken as representative when it lasts at least 10 min, or 30 min when the ISO 2631-1 6.3.3 / 6.2.1 advisories show shocks (Mansfield et al. 2003: r.m.s. of Gaussian vibration settles within 10 min; ICSV26 2019, 'The effect of measurement duration on daily whole-body vibration exposure metrics': > 30 min keeps r.m.s. and VDV errors below 25 % on impulsive mining vehicles), or the whole daily duration when that is shorter; EN 14253 asks for a duration representative of the operation";
+
+/// Standards and editions the assessment applies (printed in reports).
+pub const STANDARDS: [&str; 8] = [
+    "ISO 2631-1:1997 + Amd 1:2010 (frequency weightings, a_w, MTVV, VDV, crest factor, Annex B health guidance)",
+    "ISO 8041-1:2017 (weighting filter parameters; instrument conformity)",
+    "Directive 2002/44/EC (A(8), VDV, exposure action and limit values)",
+    "UK Control of Vibration at Work Regulations 2005, Schedule 2 (combination of operations and axes)",
+    "EN 14253:2003+A1:2007 (measurement and calculation of occupational WBV exposure)",
+    "ISO/TS 22704:2022 with JCGM 100:2008 (GUM) (uncertainty of the evaluation)",
+    "JCGM 106:2012 (decisions with one-sided 95 % bounds)",
+    "HSE exposure points (100 points at the EAV: 100 (A(8)/0.5)^2)",
+];
+
+/// Per-axis results of one operation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OpAxis {
+    /// Weighting applied (null for typed-in values).
+    pub weighting: Option<String>,
+    /// Multiplying factor k (ISO 2631-1 7.2.3).
+    pub k: f64,
+    /// Weighted r.m.s. a_w, m/s^2.
+    pub aw: f64,
+    /// VDV over the measurement, m/s^1.75 (eVDV = 1.4 a_w T^1/4 over the daily duration for typed-in values).
+    pub vdv: f64,
+    /// Whether `vdv` is the estimate eVDV (ISO 2631-1 6.3.2 NOTE) rather than measured.
+    pub vdv_estimated: bool,
+    /// MTVV, m/s^2 (measured only).
+    pub mtvv: Option<f64>,
+    /// Crest factor (measured only).
+    pub crest_factor: Option<f64>,
+    /// MTVV / a_w (ISO 2631-1 eq. (6)).
+    pub mtvv_ratio: Option<f64>,
+    /// VDV / (a_w T^1/4) (ISO 2631-1 eq. (7)).
+    pub vdv_ratio: Option<f64>,
+    /// Sampling statistics of the segment mean squares (measured only).
+    pub sampling: Option<SegmentStats>,
+    /// Sampling statistics of the segment fourth-power doses (measured only).
+    pub sampling_vdv: Option<SegmentStats>,
+}
+
+/// Values per axis as `{"x", "y", "z"}` (null for absent axes).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PerAxis {
+    pub x: Option<f64>,
+    pub y: Option<f64>,
+    pub z: Option<f64>,
+}
+
+impl From<[Option<f64>; 3]> for PerAxis {
+    fn from(v: [Option<f64>; 3]) -> Self {
+        PerAxis {
+            x: v[0],
+            y: v[1],
+            z: v[2],
+        }
+    }
+}
+
+impl PerAxis {
+    /// As an array x, y, z.
+    pub fn to_array(self) -> [Option<f64>; 3] {
+        [self.x, self.y, self.z]
+    }
+}
+
+/// Measured duration against the representativeness criterion.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RepresentativeCheck {
+    /// Duration of the log, s (null for typed-in values).
+    pub measured_s: Option<f64>,
+    /// Shortest representative measurement for this operation, s.
+    pub required_s: f64,
+    /// Whether the measurement meets it (typed-in values: null).
+    pub met: Option<bool>,
+}
+
+/// Data quality of one operation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Quality {
+    /// Plain-language flags (empty when none).
+    pub flags: Vec<String>,
+    pub representative: RepresentativeCheck,
+}
+
+/// Results of one operation of the day.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OperationResult {
+    pub name: String,
+    /// `"log"` or `"declared"`.
+    pub source: String,
+    /// Log path as given, or where typed-in values come from.
+    pub source_detail: String,
+    pub machine: Option<String>,
+    pub duration_h: f64,
+    pub duration_source: DurationSource,
+    pub notes: Option<String>,
+    pub axes: BTreeMap<String, OpAxis>,
+    /// Partial A_i(8) per axis, m/s^2.
+    pub partial_a8: PerAxis,
+    /// Partial VDV_i per axis, m/s^1.75.
+    pub partial_vdv: PerAxis,
+    /// HSE exposure points of the partial A_i(8) of the operation's highest axis.
+    pub points: f64,
+    /// Share of the daily A(8)^2 on the daily A(8) axis (0-1).
+    pub share_a8: f64,
+    /// Share of the daily VDV^4 on the daily VDV axis (0-1).
+    pub share_vdv: f64,
+    pub quality: Quality,
+    /// ISO 2631-1 6.2.1 / 6.3.3 advisories, prefixed with the axis.
+    pub advisories: Vec<String>,
+    /// The full analysis of the log (charts: running r.m.s., spectra).
+    #[serde(skip)]
+    pub analysis: Option<Analysis>,
+}
+
+/// Uncertainty of the day's values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DayUncertainty {
+    pub a8: Budget,
+    pub vdv: Budget,
+    /// Settings in force (defaults or the file's overrides).
+    pub settings: UncertaintySettings,
+    /// Instrument-chain uncertainty actually used (raised when not ISO 8041 conformant).
+    pub instrument_rel_used: f64,
+}
+
+/// A daily value against one limit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Verdict {
+    pub limit: f64,
+    pub value: f64,
+    pub lower_95: f64,
+    pub upper_95: f64,
+    pub outcome: Outcome,
+}
+
+/// The day against one limit (EAV or ELV), by A(8) and by VDV.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LimitDecision {
+    pub a8: Verdict,
+    pub vdv: Verdict,
+    /// Plain-language statement.
+    pub statement: String,
+}
+
+/// Decisions against the exposure action and limit values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Decision {
+    pub eav: LimitDecision,
+    pub elv: LimitDecision,
+}
+
+/// The full result of `wbv assess`. Renderers only read this.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Assessment {
+    pub assessment: Metadata,
+    pub operations: Vec<OperationResult>,
+    /// The exposure object of `wbv analyze` for the whole day.
+    pub daily: Exposure,
+    pub uncertainty: DayUncertainty,
+    pub decision: Decision,
+    /// Flags for the whole assessment (instrument checks, ...).
+    pub flags: Vec<String>,
+    /// Standards and editions applied.
+    pub standards: Vec<String>,
+    /// Assumptions and deviations, in plain language.
+    pub assumptions: Vec<String>,
+    /// The representativeness criterion and its source.
+    pub representative_criterion: String,
+}
+
+fn axis_index(name: &str) -> Option<usize> {
+    Axis::ALL.iter().position(|a| a.name() == name)
+}
+
+/// Evaluate a validated assessment file. `progress(op, samples)` is called
+/// while logs are read.
+///
+/// # Errors
+/// Errors of the logs (with the operation and its place in the file) and of
+/// the daily combination.
+pub fn run(
+    f: &AssessmentFile,
+    progress: Option<&(dyn Fn(&str, u64) + Sync)>,
+) -> Result<Assessment> {
+    let u = &f.uncertainty;
+    let mut ops = Vec::new();
+    let mut results = Vec::new();
+    for spec in &f.operations {
+        let ctx = |e: Error| Error::Input {
+            path: None,
+            message: format!("{}: operation `{}`: {e}", spec.at, spec.name),
+        };
+        let (op, analysis, source, detail) = match &spec.input {
+            OperationInput::Log { path, given, csv } => {
+                let opts = AnalysisOptions {
+                    exposure_s: spec.duration_s,
+                    spectrum: true,
+                    history: true,
+                    segment_s: Some(u.segment_s),
+                    ..Default::default()
+                };
+                let mut src = CsvSource::open(path, csv).map_err(ctx)?;
+                let cb = |n: u64| {
+                    if let Some(p) = progress {
+                        p(&spec.name, n);
+                    }
+                };
+                let a = analyze_source_threaded(&mut src, &opts, Some(&cb)).map_err(ctx)?;
+                (
+                    a.operation(&spec.name, spec.duration_s),
+                    Some(a),
+                    "log",
+                    given.clone(),
+                )
+            }
+            OperationInput::Declared { aw, source, .. } => {
+                let t = spec.duration_s;
+                let axes = [0, 1, 2].map(|j| {
+                    aw[j].map(|a| AxisExposureInput {
+                        k: K_HEALTH[j],
+                        aw: a,
+                        vdv: EVDV_FACTOR * a * t.powf(0.25),
+                        measured_s: t,
+                    })
+                });
+                (
+                    Operation {
+                        name: spec.name.clone(),
+                        duration_s: t,
+                        axes,
+                    },
+                    None,
+                    "declared",
+                    source.clone(),
+                )
+            }
+        };
+        ops.push(op);
+        results.push((analysis, source, detail));
+    }
+    let day = exposure::daily(&ops, CombinationRule::PerAxis, Limits::default())?;
+    let conformant = f
+        .metadata
+        .instrument
+        .as_ref()
+        .is_none_or(|i| i.iso8041_conformity);
+    let instrument_rel_used = if conformant {
+        u.instrument_rel
+    } else {
+        u.instrument_rel
+            .max(uncertainty::NONCONFORMING_INSTRUMENT_REL)
+    };
+
+    let mut operations = Vec::new();
+    for (((spec, op), (analysis, source, detail)), share) in f
+        .operations
+        .iter()
+        .zip(&ops)
+        .zip(results)
+        .zip(&day.operations)
+    {
+        let mut flags = Vec::new();
+        let mut axes = BTreeMap::new();
+        let mut advisories = Vec::new();
+        for (j, a) in op.axes.iter().enumerate() {
+            let Some(a) = a else { continue };
+            let name = Axis::ALL[j].name().to_string();
+            let r = analysis.as_ref().and_then(|an| an.axes.get(&name));
+            let seg = r.and_then(|r| r.segments.as_ref());
+            let sampling = seg.and_then(|s| uncertainty::segment_stats(&s.mean_square));
+            let sampling_vdv = seg.and_then(|s| uncertainty::segment_stats(&s.dose4));
+            if let Some(r) = r {
+                advisories.extend(r.advisories.iter().map(|m| format!("{name}: {m}")));
+                if r.weighting_max_deviation_db > 0.5 {
+                    flags.push(format!(
+                        "{name}: the digital {} deviates up to {:.2} dB from ISO 2631-1 Annex A at this sample rate",
+                        r.weighting, r.weighting_max_deviation_db
+                    ));
+                }
+                if sampling.is_none() && spec.sampling_rel.is_none() {
+                    flags.push(format!(
+                        "{name}: log too short for two {} s segments: sampling uncertainty set to {:.0} % (short_log_sampling_rel)",
+                        u.segment_s,
+                        100.0 * u.short_log_sampling_rel
+                    ));
+                }
+            }
+            axes.insert(
+                name,
+                OpAxis {
+                    weighting: r.map(|r| r.weighting.clone()),
+                    k: a.k,
+                    aw: a.aw,
+                    vdv: a.vdv,
+                    vdv_estimated: r.is_none(),
+                    mtvv: r.map(|r| r.metrics.mtvv),
+                    crest_factor: r.map(|r| r.metrics.crest_factor),
+                    mtvv_ratio: r.map(|r| r.metrics.mtvv_ratio),
+                    vdv_ratio: r.map(|r| r.metrics.vdv_ratio),
+                    sampling,
+                    sampling_vdv,
+                },
+            );
+        }
+        let measured_s = analysis.as_ref().map(|a| a.input.duration_s);
+        let impulsive = !advisories.is_empty();
+        let crit = if impulsive {
+            f.representative.min_measured_impulsive_s
+        } else {
+            f.representative.min_measured_s
+        };
+        let required_s = crit.min(spec.duration_s);
+        let met = measured_s.map(|m| m >= required_s * (1.0 - 1e-9));
+        if met == Some(false) {
+            flags.push(format!(
+                "measured {:.1} min, less than the {:.0} min taken as representative{}: the result may not represent the day",
+                measured_s.unwrap_or(0.0) / 60.0,
+                required_s / 60.0,
+                if impulsive { " for impulsive vibration" } else { "" }
+            ));
+        }
+        if let OperationInput::Declared { .. } = spec.input {
+            flags.push("typed-in magnitudes: VDV estimated as eVDV = 1.4 a_w T^(1/4) over the daily duration (ISO 2631-1 6.3.2 NOTE); not valid for shocks".into());
+        }
+        if let Some(an) = &analysis {
+            for n in &an.input.notes {
+                flags.push(format!("input: {n}"));
+            }
+        }
+        let partials = op.partials();
+        let max_partial = partials
+            .iter()
+            .flatten()
+            .map(|p| p.a8)
+            .fold(0.0f64, f64::max);
+        operations.push(OperationResult {
+            name: spec.name.clone(),
+            source: source.to_string(),
+            source_detail: detail,
+            machine: spec.machine.clone(),
+            duration_h: spec.duration_s / 3600.0,
+            duration_source: spec.duration_source,
+            notes: spec.notes.clone(),
+            axes,
+            partial_a8: share.partial_a8.into(),
+            partial_vdv: share.partial_vdv.into(),
+            points: exposure::hse_points(max_partial),
+            share_a8: share.share_a8,
+            share_vdv: share.share_vdv,
+            quality: Quality {
+                flags,
+                representative: RepresentativeCheck {
+                    measured_s,
+                    required_s,
+                    met,
+                },
+            },
+            advisories,
+            analysis,
+        });
+    }
+
+    let terms = |axis: &str, vdv: bool| -> Vec<OpTerm> {
+        let Some(j) = axis_index(axis) else {
+            return Vec::new();
+        };
+        let power = if vdv { 4.0 } else { 2.0 };
+        f.operations
+            .iter()
+            .zip(&operations)
+            .filter_map(|(spec, r)| {
+                let partial = if vdv { r.partial_vdv } else { r.partial_a8 }.to_array()[j]?;
+                let ax = r.axes.get(axis)?;
+                let measured = r.source == "log";
+                let stats = if vdv { ax.sampling_vdv } else { ax.sampling };
+                let (sampling_rel_q, sampling_dof) = match (spec.sampling_rel, measured) {
+                    (Some(s), _) => (power * s, None),
+                    (None, false) => (0.0, None),
+                    (None, true) => match stats {
+                        Some(s) => (s.rel_sem, s.dof),
+                        None => (power * u.short_log_sampling_rel, None),
+                    },
+                };
+                let declared_rel = match &spec.input {
+                    OperationInput::Declared { u_rel, .. } => *u_rel,
+                    OperationInput::Log { .. } => 0.0,
+                };
+                Some(OpTerm {
+                    q: partial.powf(power),
+                    sampling_rel_q,
+                    sampling_dof,
+                    position_rel: if measured {
+                        spec.position_rel.unwrap_or(u.position_rel)
+                    } else {
+                        0.0
+                    },
+                    declared_rel,
+                    time_rel: spec
+                        .time_rel
+                        .unwrap_or_else(|| u.time_rel(spec.duration_source)),
+                    measured,
+                })
+            })
+            .collect()
+    };
+    let a8_budget = uncertainty::propagate(
+        day.exposure.a8,
+        2.0,
+        &terms(&day.exposure.a8_axis, false),
+        instrument_rel_used,
+    );
+    let vdv_budget = uncertainty::propagate(
+        day.exposure.vdv,
+        4.0,
+        &terms(&day.exposure.vdv_axis, true),
+        instrument_rel_used,
+    );
+    let limits = day.exposure.limits;
+    let verdict = |b: &Budget, limit: f64| Verdict {
+        limit,
+        value: b.value,
+        lower_95: b.lower_95,
+        upper_95: b.upper_95,
+        outcome: Outcome::of(b, limit),
+    };
+    let limit_decision = |name: &str, la: f64, lv: f64| {
+        let a8 = verdict(&a8_budget, la);
+        let vdv = verdict(&vdv_budget, lv);
+        let statement = format!(
+            "The daily A(8) of {:.2} m/s² {} ({la} m/s²; one-sided 95 % bounds {:.2} to {:.2} m/s²). The daily VDV of {:.1} m/s^1.75 {} ({lv} m/s^1.75; bounds {:.1} to {:.1}).",
+            a8.value,
+            a8.outcome.phrase(name),
+            a8.lower_95,
+            a8.upper_95,
+            vdv.value,
+            vdv.outcome.phrase(name),
+            vdv.lower_95,
+            vdv.upper_95
+        );
+        LimitDecision { a8, vdv, statement }
+    };
+    let decision = Decision {
+        eav: limit_decision("EAV", limits.eav_a8, limits.eav_vdv),
+        elv: limit_decision("ELV", limits.elv_a8, limits.elv_vdv),
+    };
+
+    let mut flags = Vec::new();
+    if let Some(i) = &f.metadata.instrument {
+        if !i.iso8041_conformity {
+            flags.push(format!(
+                "instrument chain not declared conformant to ISO 8041-1: instrument uncertainty raised to {:.0} %",
+                100.0 * instrument_rel_used
+            ));
+        }
+        if !i.field_check_before.pass {
+            flags.push("the field check BEFORE the measurements failed: the logged results are not valid (EN 14253)".into());
+        }
+        if !i.field_check_after.pass {
+            flags.push("the field check AFTER the measurements failed: the logged results are not valid (EN 14253)".into());
+        }
+        if i.calibration_date > f.metadata.date {
+            flags.push(format!(
+                "calibration date {} is after the assessment date {}",
+                i.calibration_date, f.metadata.date
+            ));
+        }
+    }
+    for o in &operations {
+        if o.quality.representative.met == Some(false) {
+            flags.push(format!(
+                "operation `{}`: measurement shorter than representative",
+                o.name
+            ));
+        }
+    }
+
+    let mut assumptions = vec![
+        format!("Axes and operations combined per axis, then the highest axis: {}.", day.exposure.combination_rule),
+        "Health multiplying factors k = 1.4 (x, y) and 1.0 (z), seated person, seat surface (ISO 2631-1 7.2.3); weightings Wd (x, y) and Wk (z).".into(),
+        "Each log is taken as representative of its operation for the whole daily duration stated; VDV is extrapolated as VDV (T_exp/T_meas)^(1/4).".into(),
+        "The time to reach the EAV/ELV assumes the day's mix of operations is lengthened or shortened as a whole.".into(),
+        format!(
+            "Uncertainty: sampling from {} s segments of each log (standard error of the mean, AR(1)-inflated); instrument {:.0} % (common to all logs), transducer position {:.0} %, durations {:.0} % observed / {:.0} % telematics / {:.0} % interviewed, declared values {:.0} % (relative standard uncertainties). Only the axis that sets the daily value is propagated.",
+            u.segment_s,
+            100.0 * instrument_rel_used,
+            100.0 * u.position_rel,
+            100.0 * u.time_rel_observed,
+            100.0 * u.time_rel_telematics,
+            100.0 * u.time_rel_interviewed,
+            100.0 * u.declared_rel
+        ),
+        "Expanded uncertainty U = k u_c with k = t_95.45 % (effective degrees of freedom, Welch-Satterthwaite): k = 2 for large samples. Decisions use one-sided 95 % bounds (value -/+ t_95 % u_c).".into(),
+        "Weighting by the streaming IIR realisation of ISO 2631-1 Annex A (ISO 8041-1:2017 parameters); 1/3-octave spectra by Welch averaging.".into(),
+    ];
+    if operations.iter().any(|o| o.source == "declared") {
+        assumptions.push("Typed-in magnitudes are used as given; their VDV is the estimate eVDV = 1.4 a_w T^(1/4) (ISO 2631-1 6.3.2 NOTE).".into());
+    }
+
+    Ok(Assessment {
+        assessment: f.metadata.clone(),
+        operations,
+        daily: day.exposure,
+        uncertainty: DayUncertainty {
+            a8: a8_budget,
+            vdv: vdv_budget,
+            settings: u.clone(),
+            instrument_rel_used,
+        },
+        decision,
+        flags,
+        standards: STANDARDS.iter().map(|s| s.to_string()).collect(),
+        assumptions,
+        representative_criterion: REPRESENTATIVE_SOURCE.into(),
+    })
+}
