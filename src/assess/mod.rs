@@ -198,6 +198,9 @@ pub struct Assessment {
     pub representative_criterion: String,
 }
 
+/// Progress callback: (operation name, samples read so far).
+pub type Progress<'a> = &'a (dyn Fn(&str, u64) + Sync);
+
 fn axis_index(name: &str) -> Option<usize> {
     Axis::ALL.iter().position(|a| a.name() == name)
 }
@@ -210,7 +213,7 @@ fn axis_index(name: &str) -> Option<usize> {
 /// the daily combination.
 pub fn run(
     f: &AssessmentFile,
-    progress: Option<&(dyn Fn(&str, u64) + Sync)>,
+    progress: Option<Progress>,
 ) -> Result<Assessment> {
     let u = &f.uncertainty;
     let mut ops = Vec::new();

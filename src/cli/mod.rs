@@ -2,6 +2,7 @@
 //! every subcommand builds library objects and renders library results.
 
 pub mod analyze;
+pub mod assess;
 pub mod common;
 pub mod compare;
 pub mod daily;
@@ -27,6 +28,8 @@ pub struct Cli {
 pub enum Command {
     /// ISO 2631-1 evaluation of an acceleration log (a_w, VDV, MTVV, A(8)).
     Analyze(analyze::Args),
+    /// Occupational exposure assessment of a worker's day from an assessment file (report, uncertainty).
+    Assess(assess::Args),
     /// Combine several operations of one working day into daily A(8) and VDV.
     Daily(daily::Args),
     /// Seat transmissibility sweep (paper Table A1 frequencies by default).
@@ -47,6 +50,7 @@ pub enum Command {
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Analyze(a) => analyze::run(a),
+        Command::Assess(a) => assess::run(a),
         Command::Daily(a) => daily::run(a),
         Command::Transmissibility(a) => transmissibility::run(a),
         Command::Terrain(a) => terrain::run(a),

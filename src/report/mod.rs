@@ -183,7 +183,12 @@ pub fn analysis_csv(a: &Analysis) -> String {
     s
 }
 
+pub mod assess;
+pub mod assess_charts;
+pub mod assess_html;
+pub mod chart;
 pub mod html;
+pub mod pdf;
 
 use crate::compare::Comparison;
 
