@@ -211,10 +211,7 @@ fn axis_index(name: &str) -> Option<usize> {
 /// # Errors
 /// Errors of the logs (with the operation and its place in the file) and of
 /// the daily combination.
-pub fn run(
-    f: &AssessmentFile,
-    progress: Option<Progress>,
-) -> Result<Assessment> {
+pub fn run(f: &AssessmentFile, progress: Option<Progress>) -> Result<Assessment> {
     let u = &f.uncertainty;
     let mut ops = Vec::new();
     let mut results = Vec::new();

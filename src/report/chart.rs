@@ -454,8 +454,13 @@ mod tests {
             linear_ticks(0.0, 1.0, 5),
             vec![0.0, 0.2, 0.4, 0.6000000000000001, 0.8, 1.0]
         );
-        let t = linear_ticks(0.0, 1.3, 5);
-        assert_eq!(t.len(), 5);
+        // a step of 0.2 would give 7 ticks for about 5 asked: 0.5 is the next nice step
+        assert_eq!(linear_ticks(0.0, 1.3, 5), vec![0.0, 0.5, 1.0]);
+        let l: Vec<String> = linear_ticks(0.1, 0.35, 5)
+            .iter()
+            .map(|&v| tick_label(v, 0.05))
+            .collect();
+        assert_eq!(l, ["0.10", "0.15", "0.20", "0.25", "0.30", "0.35"]);
         assert_eq!(tick_label(0.25, 0.05), "0.25");
         assert_eq!(tick_label(200.0, 100.0), "200");
     }
