@@ -201,6 +201,11 @@ pub struct Assessment {
 /// Progress callback: (operation name, samples read so far).
 pub type Progress<'a> = &'a (dyn Fn(&str, u64) + Sync);
 
+/// Name of an optional axis ("-" when none).
+pub fn axis_name(a: Option<Axis>) -> &'static str {
+    a.map(Axis::name).unwrap_or("-")
+}
+
 fn axis_index(name: &str) -> Option<usize> {
     Axis::ALL.iter().position(|a| a.name() == name)
 }
@@ -295,7 +300,7 @@ pub fn run(f: &AssessmentFile, progress: Option<Progress>) -> Result<Assessment>
         for (j, a) in op.axes.iter().enumerate() {
             let Some(a) = a else { continue };
             let name = Axis::ALL[j].name().to_string();
-            let r = analysis.as_ref().and_then(|an| an.axes.get(&name));
+            let r = analysis.as_ref().and_then(|an| an.axes.get(name.as_str()));
             let seg = r.and_then(|r| r.segments.as_ref());
             let sampling = seg.and_then(|s| uncertainty::segment_stats(&s.mean_square));
             let sampling_vdv = seg.and_then(|s| uncertainty::segment_stats(&s.dose4));
@@ -436,13 +441,13 @@ pub fn run(f: &AssessmentFile, progress: Option<Progress>) -> Result<Assessment>
     let a8_budget = uncertainty::propagate(
         day.exposure.a8,
         2.0,
-        &terms(&day.exposure.a8_axis, false),
+        &terms(axis_name(day.exposure.a8_axis), false),
         instrument_rel_used,
     );
     let vdv_budget = uncertainty::propagate(
         day.exposure.vdv,
         4.0,
-        &terms(&day.exposure.vdv_axis, true),
+        &terms(axis_name(day.exposure.vdv_axis), true),
         instrument_rel_used,
     );
     let limits = day.exposure.limits;

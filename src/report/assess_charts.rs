@@ -320,14 +320,22 @@ pub fn daily(a: &Assessment) -> Figure {
             &a.uncertainty.a8,
             l.eav_a8,
             l.elv_a8,
-            format!("A(8) = {:.3} m/s² ({})", a.daily.a8, a.daily.a8_axis),
+            format!(
+                "A(8) = {:.3} m/s² ({})",
+                a.daily.a8,
+                crate::assess::axis_name(a.daily.a8_axis)
+            ),
         ),
         (
             "VDV (m/s^1.75)",
             &a.uncertainty.vdv,
             l.eav_vdv,
             l.elv_vdv,
-            format!("VDV = {:.2} m/s^1.75 ({})", a.daily.vdv, a.daily.vdv_axis),
+            format!(
+                "VDV = {:.2} m/s^1.75 ({})",
+                a.daily.vdv,
+                crate::assess::axis_name(a.daily.vdv_axis)
+            ),
         ),
     ];
     for (i, (label, b, eav, elv, name)) in panels.iter().enumerate() {

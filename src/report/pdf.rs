@@ -625,9 +625,9 @@ pub fn render_pdf(a: &Assessment) -> Vec<u8> {
     let verdict = format!(
         "Daily exposure A(8) = {:.3} m/s² ({} axis), VDV = {:.2} m/s^1.75 ({} axis): {}.",
         e.a8,
-        e.a8_axis,
+        crate::assess::axis_name(e.a8_axis),
         e.vdv,
-        e.vdv_axis,
+        crate::assess::axis_name(e.vdv_axis),
         status_text(e.status)
     );
     let lines = [
