@@ -4,9 +4,7 @@
 
 mod common;
 
-use common::{expect_error, wbv};
-use std::path::Path;
-use std::process::Command;
+use common::{browser_or_skip, expect_error, render_in_chromium, wbv};
 use wbv::analysis::AnalysisOptions;
 use wbv::compare::{compare_source, CompareOptions, Comparison};
 use wbv::seat::{Preload, SeatModel};
@@ -294,22 +292,6 @@ fn unknown_seat_or_preset_lists_the_valid_ones() {
     );
 }
 
-/// Find a Chromium binary; None if there is none.
-fn chromium() -> Option<String> {
-    for c in ["chromium", "chromium-browser", "google-chrome"] {
-        if let Ok(o) = Command::new("sh")
-            .args(["-c", &format!("command -v {c}")])
-            .output()
-        {
-            let p = String::from_utf8_lossy(&o.stdout).trim().to_string();
-            if o.status.success() && !p.is_empty() {
-                return Some(p);
-            }
-        }
-    }
-    None
-}
-
 #[test]
 fn html_report_renders_in_headless_chromium() {
     let dir = tempfile::tempdir().unwrap();
@@ -372,75 +354,6 @@ fn html_report_renders_in_headless_chromium() {
         return;
     };
     render_in_chromium(&chrome, &rep, &html, 5, dir.path());
-}
-
-/// The browser, or None with a SKIPPED message (never on CI).
-fn browser_or_skip(test: &str) -> Option<String> {
-    let c = chromium();
-    if c.is_none() {
-        if std::env::var("CI").is_ok() {
-            panic!("CI must provide Chromium (.ci/run installs Debian's chromium package)");
-        }
-        eprintln!("SKIPPED {test}: no chromium found (apt-get install chromium)");
-    }
-    c
-}
-
-/// Open `html` (with a probe script) in headless Chromium: every
-/// `figure.chart` must hold a drawn SVG, with no JS or console errors.
-fn render_in_chromium(chrome: &str, dir: &Path, html: &str, figures: usize, tmp: &Path) {
-    // Inject a check that runs after load: counts drawn charts and JS errors.
-    let check = r#"<script>window.addEventListener('load', function () {
-  var figs = document.querySelectorAll('figure.chart');
-  var drawn = 0;
-  figs.forEach(function (f) { var s = f.querySelector('svg'); if (s && s.getBBox().width > 10 && s.querySelectorAll('path,rect,polyline,line').length > 5) drawn++; });
-  document.body.setAttribute('data-figures', figs.length);
-  document.body.setAttribute('data-drawn', drawn);
-  document.body.setAttribute('data-errors', window.wbvErrors.length);
-});</script></body>"#;
-    let probe = dir.join("probe.html");
-    std::fs::write(&probe, html.replace("</body>", check)).unwrap();
-    let profile = tmp.join("chrome-profile");
-    let out = Command::new(chrome)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-quic",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--enable-logging=stderr",
-            "--v=0",
-            "--virtual-time-budget=5000",
-            &format!("--user-data-dir={}", profile.display()),
-            "--dump-dom",
-            &format!("file://{}", probe.display()),
-        ])
-        .output()
-        .expect("run chromium");
-    std::fs::remove_file(&probe).unwrap();
-    let dom = String::from_utf8_lossy(&out.stdout);
-    let log = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        dom.contains(&format!("data-figures=\"{figures}\"")),
-        "figures: {}",
-        &dom[..dom.len().min(400)]
-    );
-    assert!(
-        dom.contains(&format!("data-drawn=\"{figures}\"")),
-        "not every chart was drawn"
-    );
-    assert!(dom.contains("data-errors=\"0\""), "JS errors in the report");
-    let console_errors: Vec<&str> = log
-        .lines()
-        .filter(|l| l.contains("CONSOLE") && (l.contains("ERROR") || l.contains("Uncaught")))
-        .collect();
-    assert!(
-        console_errors.is_empty(),
-        "console errors: {console_errors:?}"
-    );
 }
 
 #[test]
