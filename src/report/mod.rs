@@ -11,6 +11,11 @@ pub mod csv;
 pub mod daily;
 pub mod fleet;
 pub mod html;
+pub mod assess;
+pub mod assess_charts;
+pub mod assess_html;
+pub mod chart;
+pub mod pdf;
 pub mod schema;
 pub mod seat_test;
 pub mod text;
@@ -35,7 +40,16 @@ pub fn fmt_hours(h: Option<f64>) -> String {
     }
 }
 
-/// An axis name, or `-` for none.
+/// RFC 4180 quoting for one free-text CSV field written by hand (tables outside the column schema).
+pub fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// Axis name, or `-` where no axis applies.
 pub fn axis_or_dash(a: Option<crate::signal::Axis>) -> String {
     a.map(|a| a.to_string()).unwrap_or_else(|| "-".into())
 }

@@ -5,7 +5,7 @@
 //! the numbers derived are for layout (axis ranges, trace decimation).
 
 use super::html::{color, decimate, esc, legend, page_head, perr};
-use super::to_json;
+use super::{csv_field, to_json};
 use crate::error::{Error, Result};
 use crate::output::atomic_write_bytes;
 use crate::seat_test::SeatTest;
@@ -490,11 +490,3 @@ pub fn write_report(dir: &Path, st: &SeatTest) -> Result<PathBuf> {
     Ok(index)
 }
 
-/// RFC 4180 quoting for a free-text CSV field (parameter names and units).
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
