@@ -93,6 +93,10 @@ pub struct InputInfo {
     /// Free-form notes on how the input was read (columns, units).
     #[serde(default)]
     pub notes: Vec<String>,
+    /// Source column, sign and units of each axis read from a log (empty
+    /// for synthetic sources).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub columns: BTreeMap<String, crate::signal::SourceColumn>,
 }
 
 impl InputInfo {
@@ -104,6 +108,7 @@ impl InputInfo {
             samples,
             duration_s: samples as f64 / fs,
             notes: Vec::new(),
+            columns: BTreeMap::new(),
         }
     }
 }

@@ -586,49 +586,9 @@ pub fn worse(a: Status, b: Status) -> Status {
     a.max(b)
 }
 
-/// Parse a duration: `8h`, `2.5h`, `150min`, `90s`, `1h30min`, or plain seconds.
-///
-/// # Errors
-/// [`crate::Error::Argument`] for anything else, zero, negative or non-finite.
-pub fn parse_duration(s: &str) -> crate::Result<f64> {
-    let err = |m: &str| crate::Error::Argument {
-        what: "duration".into(),
-        value: s.into(),
-        message: m.into(),
-    };
-    let t = s.trim().to_ascii_lowercase();
-    if t.is_empty() {
-        return Err(err("empty"));
-    }
-    let mut total = 0.0;
-    let mut rest = t.as_str();
-    while !rest.is_empty() {
-        let num_end = rest
-            .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '+' || c == '-'))
-            .unwrap_or(rest.len());
-        // 'e' could start an exponent only when followed by a digit/sign
-        let (num, after) = rest.split_at(num_end);
-        let v: f64 = num
-            .parse()
-            .map_err(|_| err("expected a number such as 8h, 2.5h, 150min or 3600"))?;
-        let unit_end = after
-            .find(|c: char| c.is_ascii_digit() || c == '.')
-            .unwrap_or(after.len());
-        let (unit, next) = after.split_at(unit_end);
-        let factor = match unit.trim() {
-            "" | "s" | "sec" | "secs" | "second" | "seconds" => 1.0,
-            "m" | "min" | "mins" | "minute" | "minutes" => 60.0,
-            "h" | "hr" | "hrs" | "hour" | "hours" => 3600.0,
-            other => return Err(err(&format!("unknown unit `{other}` (use h, min or s)"))),
-        };
-        total += v * factor;
-        rest = next;
-    }
-    if !(total.is_finite() && total > 0.0) {
-        return Err(err("must be a positive, finite duration"));
-    }
-    Ok(total)
-}
+/// Durations now live in [`crate::duration`] (re-exported here so callers
+/// keep compiling).
+pub use crate::duration::parse_duration;
 
 #[cfg(test)]
 mod tests {
@@ -810,19 +770,6 @@ mod tests {
                 serde_json::to_string(&s).unwrap(),
                 format!("\"{}\"", s.key())
             );
-        }
-    }
-
-    #[test]
-    fn durations() {
-        assert_eq!(parse_duration("8h").unwrap(), 28800.0);
-        assert_eq!(parse_duration("2.5h").unwrap(), 9000.0);
-        assert_eq!(parse_duration("150min").unwrap(), 9000.0);
-        assert_eq!(parse_duration("3600").unwrap(), 3600.0);
-        assert_eq!(parse_duration("1h30min").unwrap(), 5400.0);
-        assert_eq!(parse_duration("90 s").unwrap(), 90.0);
-        for bad in ["", "h", "-1h", "0", "3 days", "nan", "1e999h"] {
-            assert!(parse_duration(bad).is_err(), "{bad}");
         }
     }
 }

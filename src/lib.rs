@@ -36,6 +36,7 @@
 
 pub mod analysis;
 pub mod compare;
+pub mod duration;
 pub mod error;
 pub mod exposure;
 pub mod fleet;

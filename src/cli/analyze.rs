@@ -187,7 +187,7 @@ pub struct Args {
     pub read: ReadArgs,
     #[command(flatten)]
     pub eval: EvalArgs,
-    /// Daily exposure duration: 8h, 2.5h, 150min or seconds.
+    /// Daily exposure duration with its unit: 8h, 2.5h, 6,5h, 150min, 28800s, 6:30 (a bare number is refused).
     #[arg(long, value_name = "DURATION", default_value = "8h")]
     pub exposure_time: String,
     /// Also compute the 1/3-octave band spectrum 0.5-80 Hz (unweighted and weighted).
@@ -227,6 +227,7 @@ pub fn analyze_path(
     let mut a = with_progress(&pb, |cb| analyze_source_threaded(&mut src, opts, Some(cb)))
         .map_err(cli_error)?;
     a.input.notes.extend(src.reading_notes());
+    a.input.columns = src.columns();
     Ok(a)
 }
 

@@ -27,8 +27,8 @@ pub struct InputArgs {
     /// Vehicle model TOML for --terrain (default: the built-in medium tractor).
     #[arg(long, value_name = "FILE")]
     pub vehicle: Option<PathBuf>,
-    /// Duration to synthesise for --terrain/--profile (e.g. 600, 10min, 1h); exposure is scaled to --exposure-time.
-    #[arg(long, value_name = "DURATION", default_value = "600")]
+    /// Duration to synthesise for --terrain/--profile (with its unit: 600s, 10min, 1h); exposure is scaled to --exposure-time.
+    #[arg(long, value_name = "DURATION", default_value = "600s")]
     pub duration: String,
     /// Sample rate of the synthetic input, Hz.
     #[arg(long = "sample-rate", value_name = "HZ", default_value_t = 500.0)]
@@ -97,7 +97,7 @@ pub struct Args {
     /// Keep the preload tuned for 81.9 kg instead of re-tuning it for each mass.
     #[arg(long)]
     pub fixed_preload: bool,
-    /// Daily exposure duration (8h, 2.5h, 150min, seconds).
+    /// Daily exposure duration with its unit (8h, 2.5h, 150min, 28800s, 6:30).
     #[arg(long, value_name = "DURATION", default_value = "8h")]
     pub exposure_time: String,
     #[command(flatten)]

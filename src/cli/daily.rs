@@ -20,7 +20,7 @@ Examples:
   wbv daily a.csv=3h b.csv=4h --rule dominant-per-operation"
 )]
 pub struct Args {
-    /// Operations as PATH=DURATION (8h, 2.5h, 150min, seconds).
+    /// Operations as PATH=DURATION, the duration with its unit (8h, 2.5h, 150min, 28800s, 6:30).
     #[arg(required = true, value_name = "OPERATION")]
     pub operations: Vec<String>,
     #[command(flatten)]

@@ -260,6 +260,19 @@ impl AxisColumn {
     }
 }
 
+/// Where one axis of an analysis came from (JSON `input.columns.<axis>`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SourceColumn {
+    /// Header text (`column 3` without a header row).
+    pub column: String,
+    /// 1-based column number.
+    pub index: usize,
+    /// +1, or -1 when the sign was flipped.
+    pub sign: i8,
+    /// Units the values were read in (`m/s2`, `g`, `mm/s2`).
+    pub units: String,
+}
+
 /// What the reader found in the file header (the [`Layout`]).
 pub type CsvInfo = Layout;
 
@@ -415,6 +428,25 @@ impl CsvSource {
     /// Gaps filled by resampling so far.
     pub fn gaps(&self) -> &GapSummary {
         &self.gaps
+    }
+
+    /// Source column of every axis read, keyed `x`, `y`, `z`.
+    pub fn columns(&self) -> std::collections::BTreeMap<String, SourceColumn> {
+        let mut m = std::collections::BTreeMap::new();
+        for (i, c) in self.layout.axes.iter().enumerate() {
+            if let Some(c) = c {
+                m.insert(
+                    ["x", "y", "z"][i].to_string(),
+                    SourceColumn {
+                        column: c.header.clone(),
+                        index: c.index + 1,
+                        sign: c.sign(),
+                        units: c.units.name().to_string(),
+                    },
+                );
+            }
+        }
+        m
     }
 
     /// A note on the rate when the given one overrode the metadata.
