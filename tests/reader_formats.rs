@@ -1,0 +1,232 @@
+//! Logs as spreadsheets, data loggers, numpy, MATLAB and smartphone apps
+//! write them, read through the real binary (issue 9). Every file in
+//! tests/corpus/formats holds the same 4 s, 500 Hz signal (x 0.3 m/s^2 at
+//! 2 Hz, y 0.2 m/s^2 at 3 Hz, z gravity + 0.8 m/s^2 at 4 Hz), so each must
+//! give the a_w of reference.csv; the files that cannot be read without a
+//! flag must be refused with that flag named.
+
+mod common;
+use common::{expect_error, wbv};
+
+const DIR: &str = "tests/corpus/formats";
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = wbv(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON")
+}
+
+fn analyze(file: &str, extra: &[&str]) -> serde_json::Value {
+    let p = format!("{DIR}/{file}");
+    let mut a = vec!["analyze", p.as_str(), "--format", "json"];
+    a.extend_from_slice(extra);
+    json(&a)
+}
+
+fn aw(v: &serde_json::Value, axis: &str) -> f64 {
+    v["axes"][axis]["aw"].as_f64().unwrap_or(f64::NAN)
+}
+
+fn notes(v: &serde_json::Value) -> String {
+    v["input"]["notes"].to_string()
+}
+
+#[track_caller]
+fn same_as_reference(v: &serde_json::Value, tol: f64) {
+    let r = analyze("reference.csv", &[]);
+    for ax in ["x", "y", "z"] {
+        let (a, b) = (aw(v, ax), aw(&r, ax));
+        assert!(
+            ((a - b) / b).abs() < tol,
+            "{ax}: {a} vs reference {b}\n{}",
+            notes(v)
+        );
+    }
+    assert_eq!(v["input"]["samples"], r["input"]["samples"]);
+    assert_eq!(v["input"]["sample_rate_hz"], 500.0);
+}
+
+#[test]
+fn spreadsheet_utf16_units_row_decimal_comma() {
+    let v = analyze("spreadsheet_utf16.csv", &[]);
+    same_as_reference(&v, 1e-4);
+    let n = notes(&v);
+    for want in [
+        "UTF-16LE",
+        "semicolon",
+        "units row on line 2",
+        "units from units row",
+    ] {
+        assert!(n.contains(want), "{want}: {n}");
+    }
+    assert_eq!(v["input"]["columns"]["z"]["units"], "g");
+}
+
+#[test]
+fn data_logger_date_time_and_metadata() {
+    let v = analyze("logger_datetime.csv", &[]);
+    same_as_reference(&v, 1e-4);
+    let n = notes(&v);
+    assert!(
+        n.contains("date-time") && n.contains("metadata line 3"),
+        "{n}"
+    );
+    // the given rate takes precedence over the metadata only when they agree
+    // with the time stamps; a disagreeing one is refused
+    let p = format!("{DIR}/logger_datetime.csv");
+    expect_error(
+        &wbv(&["analyze", &p, "--rate", "400"]),
+        &["disagrees with the time stamps", "--no-time --rate 400"],
+    );
+}
+
+#[test]
+fn numpy_savetxt_comment_header_whitespace() {
+    let v = analyze("numpy_savetxt.txt", &["--rate", "500"]);
+    same_as_reference(&v, 1e-6);
+    let n = notes(&v);
+    assert!(
+        n.contains("whitespace") && n.contains("comment on line 1"),
+        "{n}"
+    );
+}
+
+#[test]
+fn matlab_dlmwrite_without_header_needs_columns() {
+    let p = format!("{DIR}/matlab_dlmwrite.txt");
+    expect_error(
+        &wbv(&["analyze", &p, "--rate", "500"]),
+        &["no header row", "--x/--y/--z"],
+    );
+    let v = analyze(
+        "matlab_dlmwrite.txt",
+        &["--rate", "500", "--x", "1", "--y", "2", "--z", "3"],
+    );
+    same_as_reference(&v, 1e-3);
+}
+
+#[test]
+fn smartphone_logs() {
+    // Sensor Logger style: ns epoch `time` beside `seconds_elapsed`, z y x order
+    let v = analyze("phone_sensor_logger.csv", &[]);
+    same_as_reference(&v, 1e-4);
+    assert!(notes(&v).contains("seconds_elapsed"), "{}", notes(&v));
+    assert_eq!(v["input"]["columns"]["x"]["index"], 5);
+    // a millisecond column without stated units: refused with the fixes,
+    // never "0.5 Hz, too low"
+    let p = format!("{DIR}/phone_time_ms.csv");
+    let out = wbv(&["analyze", &p]);
+    expect_error(
+        &out,
+        &["500 Hz if in ms", "--time-units ms", "--no-time --rate 500"],
+    );
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("frequency-domain"));
+    same_as_reference(&analyze("phone_time_ms.csv", &["--time-units", "ms"]), 1e-4);
+    same_as_reference(
+        &analyze("phone_time_ms.csv", &["--no-time", "--rate", "500"]),
+        1e-4,
+    );
+}
+
+#[test]
+fn log_in_g_without_units_is_refused_then_read() {
+    let p = format!("{DIR}/tram_g_no_units.txt");
+    expect_error(
+        &wbv(&["analyze", &p, "--rate", "500"]),
+        &[
+            "implausible units",
+            "look like g",
+            "--units g",
+            "--no-unit-check",
+        ],
+    );
+    same_as_reference(
+        &analyze("tram_g_no_units.txt", &["--rate", "500", "--units", "g"]),
+        1e-4,
+    );
+    // the reverse: m/s^2 data declared as g
+    let r = format!("{DIR}/reference.csv");
+    expect_error(
+        &wbv(&["analyze", &r, "--units", "g"]),
+        &["look like m/s2", "--units m/s2"],
+    );
+    // the override is honoured
+    let v = analyze("reference.csv", &["--units", "g", "--no-unit-check"]);
+    let ratio = aw(&v, "z") / aw(&analyze("reference.csv", &[]), "z");
+    assert!((ratio - 9.80665).abs() < 1e-9, "{ratio}");
+}
+
+#[test]
+fn axis_options_remap_only_what_is_named() {
+    let r = analyze("reference.csv", &[]);
+    // flip x only: every axis still analysed, x sign -1
+    let v = analyze("reference.csv", &["--x", "-x"]);
+    for ax in ["x", "y", "z"] {
+        assert!((aw(&v, ax) - aw(&r, ax)).abs() < 1e-12, "{ax}");
+    }
+    assert_eq!(v["input"]["columns"]["x"]["sign"], -1);
+    assert_eq!(v["input"]["columns"]["y"]["sign"], 1);
+    // swap x and y
+    let v = analyze("reference.csv", &["--x", "y", "--y", "x"]);
+    assert!((aw(&v, "x") - aw(&r, "y")).abs() < 1e-12);
+    assert!((aw(&v, "z") - aw(&r, "z")).abs() < 1e-12);
+    // exclude y
+    let v = analyze("reference.csv", &["--y", "none"]);
+    assert!(v["axes"]["y"].is_null() && !v["axes"]["x"].is_null());
+    assert!(notes(&v).contains("y excluded"));
+    // a column given to two axes is refused
+    let p = format!("{DIR}/reference.csv");
+    expect_error(&wbv(&["analyze", &p, "--x", "z"]), &["would feed both x"]);
+}
+
+#[test]
+fn stdin_and_bare_durations() {
+    use std::io::Write;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_wbv"))
+        .args(["analyze", "-", "--format", "json"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let data = std::fs::read(format!("{DIR}/reference.csv")).unwrap();
+    child.stdin.take().unwrap().write_all(&data).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    same_as_reference(&v, 1e-12);
+    let p = format!("{DIR}/reference.csv");
+    expect_error(
+        &wbv(&["analyze", &p, "--exposure-time", "8"]),
+        &["did you mean 8h"],
+    );
+    let a = analyze("reference.csv", &["--exposure-time", "6:30"]);
+    assert_eq!(a["exposure"]["exposure_time_h"], 6.5);
+    let b = analyze("reference.csv", &["--exposure-time", "6,5h"]);
+    assert_eq!(a["exposure"], b["exposure"]);
+}
+
+#[test]
+fn implausible_sample_is_an_error_naming_line_and_time() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("spike.csv");
+    let text = std::fs::read_to_string(format!("{DIR}/reference.csv")).unwrap();
+    // line 502 holds t = 1.000 s; make x absurd there
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    lines[501] = "1.000,9999,0.1,9.81".into();
+    std::fs::write(&p, lines.join("\n")).unwrap();
+    expect_error(
+        &wbv(&["analyze", p.to_str().unwrap()]),
+        &[
+            "spike.csv:502:2",
+            "time stamp 1",
+            "plausibility bound of 50.0 g",
+            "--max-accel",
+        ],
+    );
+    let out = wbv(&["analyze", p.to_str().unwrap(), "--max-accel", "2000g"]);
+    assert!(out.status.success());
+}
