@@ -724,6 +724,37 @@ pub fn analyze_source_threaded(
     sink.finish(InputInfo::new(label, fs, samples))
 }
 
+/// Analyse one log file: read it with `csv`, analyse with `opts`, and note
+/// how it was read (`input.notes`, `input.columns`).
+///
+/// # Errors
+/// Any error of [`crate::signal::CsvSource::open`] or [`analyze_source`].
+pub fn analyze_log(
+    path: &std::path::Path,
+    csv: &crate::signal::CsvOptions,
+    opts: &AnalysisOptions,
+) -> Result<Analysis> {
+    let mut src = crate::signal::CsvSource::open(path, csv)?;
+    let mut a = analyze_source(&mut src, opts, None)?;
+    a.input.notes.extend(src.reading_notes());
+    a.input.columns = src.columns();
+    Ok(a)
+}
+
+/// [`analyze_log`] for several files in parallel (rayon); one result per
+/// file in input order, a failing file does not stop the others.
+pub fn analyze_logs(
+    paths: &[std::path::PathBuf],
+    csv: &crate::signal::CsvOptions,
+    opts: &AnalysisOptions,
+) -> Vec<Result<Analysis>> {
+    use rayon::prelude::*;
+    paths
+        .par_iter()
+        .map(|p| analyze_log(p, csv, opts))
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

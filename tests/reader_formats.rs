@@ -230,3 +230,43 @@ fn implausible_sample_is_an_error_naming_line_and_time() {
     let out = wbv(&["analyze", p.to_str().unwrap(), "--max-accel", "2000g"]);
     assert!(out.status.success());
 }
+
+#[test]
+fn several_files_one_result_each_in_order() {
+    let r = format!("{DIR}/reference.csv");
+    let bad = format!("{DIR}/phone_time_ms.csv");
+    let l = format!("{DIR}/logger_datetime.csv");
+    let out = wbv(&["analyze", &r, &bad, &l, "--format", "json"]);
+    assert_eq!(out.status.code(), Some(2), "a failed file means exit 2");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let items = v.as_array().expect("an array");
+    assert_eq!(items.len(), 3);
+    assert_eq!(items[0]["input"]["path"], r.as_str());
+    assert_eq!(items[1]["input"]["path"], bad.as_str());
+    assert!(items[1]["error"]
+        .as_str()
+        .unwrap()
+        .contains("--time-units ms"));
+    assert!(items[1]["axes"].is_null());
+    assert_eq!(items[2]["input"]["path"], l.as_str());
+    // each equals its single-file analysis
+    assert_eq!(items[0], analyze("reference.csv", &[]));
+    assert_eq!(items[2], analyze("logger_datetime.csv", &[]));
+    // a directory expands to its logs, sorted; all fine -> exit 0 with the
+    // flags that make every file readable
+    let dir = tempfile::tempdir().unwrap();
+    for f in ["reference.csv", "logger_datetime.csv", "notes.md"] {
+        let src = format!(
+            "{DIR}/{}",
+            if f == "notes.md" { "reference.csv" } else { f }
+        );
+        std::fs::copy(src, dir.path().join(f)).unwrap();
+    }
+    let v = json(&["analyze", dir.path().to_str().unwrap(), "--format", "json"]);
+    let items = v.as_array().unwrap();
+    assert_eq!(items.len(), 2, "notes.md is not a log");
+    assert!(items[0]["input"]["path"]
+        .as_str()
+        .unwrap()
+        .ends_with("logger_datetime.csv"));
+}

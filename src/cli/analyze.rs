@@ -179,10 +179,13 @@ pub fn parse_axis_map(s: &str, flag: &str) -> anyhow::Result<Vec<(usize, String)
   wbv analyze profiles/logs/tractor-field.csv
   wbv analyze log.csv --rate 1000 --z acc_z --units g --exposure-time 5.5h --format json -o report.json
   wbv analyze seatpad.csv --z -4 --weighting z=wk --spectrum
-  wbv analyze irregular.csv --resample --rate 500 --method fft")]
+  wbv analyze irregular.csv --resample --rate 500 --method fft
+  wbv analyze a.csv b.txt logs/ --rate 500 --format json    (one result per file, in parallel)
+  cat log.txt | wbv analyze - --rate 500")]
 pub struct Args {
-    /// CSV log: header row, optional time column (s), axis columns.
-    pub input: PathBuf,
+    /// Text logs (or directories of them, or `-` for stdin): optional header row, optional time column, axis columns.
+    #[arg(required = true, num_args = 1..)]
+    pub input: Vec<PathBuf>,
     #[command(flatten)]
     pub read: ReadArgs,
     #[command(flatten)]
@@ -235,11 +238,81 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let exposure_s = wbv::exposure::parse_duration(&args.exposure_time)?;
     let mut opts = args.eval.options(exposure_s)?;
     opts.spectrum = args.spectrum;
-    let a = analyze_path(&args.input, &args.read, &opts)?;
-    let text = match args.format {
-        Format::Table => wbv::report::analysis_table(&a),
-        Format::Json => wbv::report::to_json(&a)?,
-        Format::Csv => wbv::report::analysis_csv(&a),
+    let render = |a: &wbv::analysis::Analysis| -> anyhow::Result<String> {
+        Ok(match args.format {
+            Format::Table => wbv::report::analysis_table(a),
+            Format::Json => wbv::report::to_json(a)?,
+            Format::Csv => wbv::report::analysis_csv(a),
+        })
     };
-    emit(args.output.as_deref(), &text)
+    let single = args.input.len() == 1 && !args.input[0].is_dir();
+    if single {
+        let a = analyze_path(&args.input[0], &args.read, &opts)?;
+        return emit(args.output.as_deref(), &render(&a)?);
+    }
+    let mut paths = Vec::new();
+    for p in &args.input {
+        if p.as_os_str() == "-" {
+            anyhow::bail!("`-` (stdin) can only be analysed on its own");
+        }
+        if p.is_dir() {
+            let found = wbv::signal::log_files_in(p).map_err(cli_error)?;
+            if found.is_empty() {
+                anyhow::bail!(
+                    "{}: no log files (*.csv, *.txt, *.tsv, *.dat, *.log)",
+                    p.display()
+                );
+            }
+            paths.extend(found);
+        } else {
+            paths.push(p.clone());
+        }
+    }
+    let csv = args.read.csv_options()?;
+    let results = wbv::analysis::analyze_logs(&paths, &csv, &opts);
+    let failed = results.iter().filter(|r| r.is_err()).count();
+    let text = match args.format {
+        Format::Json => {
+            let items: Vec<serde_json::Value> = paths
+                .iter()
+                .zip(&results)
+                .map(|(p, r)| match r {
+                    Ok(a) => serde_json::to_value(a).map_err(anyhow::Error::from),
+                    Err(e) => Ok(serde_json::json!({
+                        "input": {"path": p.display().to_string()},
+                        "error": e.render(&super::common::cli_fix),
+                    })),
+                })
+                .collect::<anyhow::Result<_>>()?;
+            serde_json::to_string_pretty(&items)? + "\n"
+        }
+        Format::Table | Format::Csv => {
+            let mut out = String::new();
+            for (p, r) in paths.iter().zip(&results) {
+                if args.format == Format::Csv {
+                    out.push_str(&format!("# file: {}\n", p.display()));
+                } else {
+                    out.push_str(&format!("== {}\n", p.display()));
+                }
+                match r {
+                    Ok(a) => out.push_str(&render(a)?),
+                    Err(e) => out.push_str(&format!(
+                        "{}error: {}\n",
+                        if args.format == Format::Csv { "# " } else { "" },
+                        e.render(&super::common::cli_fix)
+                    )),
+                }
+                out.push('\n');
+            }
+            out
+        }
+    };
+    emit(args.output.as_deref(), &text)?;
+    if failed > 0 {
+        anyhow::bail!(
+            "{failed} of {} logs failed (reported in place)",
+            paths.len()
+        );
+    }
+    Ok(())
 }

@@ -276,6 +276,32 @@ pub struct SourceColumn {
 /// What the reader found in the file header (the [`Layout`]).
 pub type CsvInfo = Layout;
 
+/// File name endings taken as logs when a directory is given.
+pub const LOG_EXTENSIONS: [&str; 5] = ["csv", "txt", "tsv", "dat", "log"];
+
+/// The log files of a directory (not recursive, hidden files skipped,
+/// endings [`LOG_EXTENSIONS`] in any case), sorted by name.
+///
+/// # Errors
+/// [`Error::Io`] if the directory cannot be read.
+pub fn log_files_in(dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut v = Vec::new();
+    for e in std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))? {
+        let p = e.map_err(|e| Error::io(dir, e))?.path();
+        let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        let ext = p
+            .extension()
+            .and_then(|x| x.to_str())
+            .map(str::to_ascii_lowercase)
+            .unwrap_or_default();
+        if p.is_file() && !name.starts_with('.') && LOG_EXTENSIONS.contains(&ext.as_str()) {
+            v.push(p);
+        }
+    }
+    v.sort();
+    Ok(v)
+}
+
 /// Gaps (intervals longer than 1.5 nominal steps) that resampling filled.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct GapSummary {

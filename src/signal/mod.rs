@@ -14,8 +14,8 @@ pub mod plausible;
 pub mod time;
 
 pub use self::csv::{
-    AxisColumn, ColumnRef, ColumnSpec, CsvInfo, CsvOptions, CsvSource, GapSummary, SourceColumn,
-    Units,
+    log_files_in, AxisColumn, ColumnRef, ColumnSpec, CsvInfo, CsvOptions, CsvSource, GapSummary,
+    SourceColumn, Units,
 };
 pub use self::layout::{Delimiter, Layout, Origin};
 pub use self::time::{TimeFormat, TimeUnit};
