@@ -107,6 +107,10 @@ pub struct InputInfo {
     /// Free-form notes on how the input was read (columns, units).
     #[serde(default)]
     pub notes: Vec<String>,
+    /// Source column, sign and units of each axis read from a log (empty
+    /// for synthetic sources).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub columns: BTreeMap<String, crate::signal::SourceColumn>,
 }
 
 impl InputInfo {
@@ -118,6 +122,7 @@ impl InputInfo {
             samples,
             duration_s: samples as f64 / fs,
             notes: Vec::new(),
+            columns: BTreeMap::new(),
         }
     }
 }
@@ -731,6 +736,37 @@ pub fn analyze_source_threaded(
     })?;
     let samples = sink.samples();
     sink.finish(InputInfo::new(label, fs, samples))
+}
+
+/// Analyse one log file: read it with `csv`, analyse with `opts`, and note
+/// how it was read (`input.notes`, `input.columns`).
+///
+/// # Errors
+/// Any error of [`crate::signal::CsvSource::open`] or [`analyze_source`].
+pub fn analyze_log(
+    path: &std::path::Path,
+    csv: &crate::signal::CsvOptions,
+    opts: &AnalysisOptions,
+) -> Result<Analysis> {
+    let mut src = crate::signal::CsvSource::open(path, csv)?;
+    let mut a = analyze_source(&mut src, opts, None)?;
+    a.input.notes.extend(src.reading_notes());
+    a.input.columns = src.columns();
+    Ok(a)
+}
+
+/// [`analyze_log`] for several files in parallel (rayon); one result per
+/// file in input order, a failing file does not stop the others.
+pub fn analyze_logs(
+    paths: &[std::path::PathBuf],
+    csv: &crate::signal::CsvOptions,
+    opts: &AnalysisOptions,
+) -> Vec<Result<Analysis>> {
+    use rayon::prelude::*;
+    paths
+        .par_iter()
+        .map(|p| analyze_log(p, csv, opts))
+        .collect()
 }
 
 #[cfg(test)]

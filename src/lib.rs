@@ -37,6 +37,7 @@
 pub mod analysis;
 pub mod assess;
 pub mod compare;
+pub mod duration;
 pub mod error;
 pub mod exposure;
 pub mod fleet;

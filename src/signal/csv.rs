@@ -260,8 +260,47 @@ impl AxisColumn {
     }
 }
 
+/// Where one axis of an analysis came from (JSON `input.columns.<axis>`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SourceColumn {
+    /// Header text (`column 3` without a header row).
+    pub column: String,
+    /// 1-based column number.
+    pub index: usize,
+    /// +1, or -1 when the sign was flipped.
+    pub sign: i8,
+    /// Units the values were read in (`m/s2`, `g`, `mm/s2`).
+    pub units: String,
+}
+
 /// What the reader found in the file header (the [`Layout`]).
 pub type CsvInfo = Layout;
+
+/// File name endings taken as logs when a directory is given.
+pub const LOG_EXTENSIONS: [&str; 5] = ["csv", "txt", "tsv", "dat", "log"];
+
+/// The log files of a directory (not recursive, hidden files skipped,
+/// endings [`LOG_EXTENSIONS`] in any case), sorted by name.
+///
+/// # Errors
+/// [`Error::Io`] if the directory cannot be read.
+pub fn log_files_in(dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut v = Vec::new();
+    for e in std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))? {
+        let p = e.map_err(|e| Error::io(dir, e))?.path();
+        let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        let ext = p
+            .extension()
+            .and_then(|x| x.to_str())
+            .map(str::to_ascii_lowercase)
+            .unwrap_or_default();
+        if p.is_file() && !name.starts_with('.') && LOG_EXTENSIONS.contains(&ext.as_str()) {
+            v.push(p);
+        }
+    }
+    v.sort();
+    Ok(v)
+}
 
 /// Gaps (intervals longer than 1.5 nominal steps) that resampling filled.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -415,6 +454,25 @@ impl CsvSource {
     /// Gaps filled by resampling so far.
     pub fn gaps(&self) -> &GapSummary {
         &self.gaps
+    }
+
+    /// Source column of every axis read, keyed `x`, `y`, `z`.
+    pub fn columns(&self) -> std::collections::BTreeMap<String, SourceColumn> {
+        let mut m = std::collections::BTreeMap::new();
+        for (i, c) in self.layout.axes.iter().enumerate() {
+            if let Some(c) = c {
+                m.insert(
+                    ["x", "y", "z"][i].to_string(),
+                    SourceColumn {
+                        column: c.header.clone(),
+                        index: c.index + 1,
+                        sign: c.sign(),
+                        units: c.units.name().to_string(),
+                    },
+                );
+            }
+        }
+        m
     }
 
     /// A note on the rate when the given one overrode the metadata.
