@@ -157,14 +157,18 @@ pub fn vdv_exposure(k: f64, vdv: f64, measured_s: f64, exposure_s: f64) -> f64 {
     k * vdv * (exposure_s / measured_s).powf(0.25)
 }
 
-/// Hours of exposure at a constant `k a_w` after which A(8) reaches `target`.
-pub fn hours_to_a8(k_aw: f64, target: f64) -> Option<f64> {
-    (k_aw > 0.0).then(|| 8.0 * (target / k_aw).powi(2))
+/// Hours of the same exposure after which a daily A(8) of `a8`, reached in
+/// `hours`, would reach `target`: A(8) grows with sqrt(T), so
+/// `t = T (target / A(8))^2` (= 8 h (target / k a_w)^2). None when `a8` is 0.
+pub fn hours_to_a8(a8: f64, hours: f64, target: f64) -> Option<f64> {
+    (a8 > 0.0).then(|| hours * (target / a8).powi(2))
 }
 
-/// Hours after which the dose `k VDV` measured over `measured_s` reaches `target`.
-pub fn hours_to_vdv(k_vdv: f64, measured_s: f64, target: f64) -> Option<f64> {
-    (k_vdv > 0.0).then(|| measured_s / 3600.0 * (target / k_vdv).powi(4))
+/// Hours of the same exposure after which a dose `vdv`, reached in `hours`,
+/// would reach `target`: VDV grows with T^(1/4), so `t = T (target / VDV)^4`.
+/// None when `vdv` is 0.
+pub fn hours_to_vdv(vdv: f64, hours: f64, target: f64) -> Option<f64> {
+    (vdv > 0.0).then(|| hours * (target / vdv).powi(4))
 }
 
 /// HSE exposure points: 100 (A(8)/0.5 m/s^2)^2 (100 at the EAV, 529 at the ELV).
@@ -462,8 +466,8 @@ pub fn assess(ops: &[Operation], rule: CombinationRule, limits: Limits) -> crate
     }
     // Time of the same mix to reach a threshold: A(8) ~ sqrt(T), VDV ~ T^(1/4).
     let total_h = total_s / 3600.0;
-    let t_a8 = |target: f64| (a8v > 0.0).then(|| total_h * (target / a8v).powi(2));
-    let t_vdv = |target: f64| (vdvv > 0.0).then(|| total_h * (target / vdvv).powi(4));
+    let t_a8 = |target: f64| hours_to_a8(a8v, total_h, target);
+    let t_vdv = |target: f64| hours_to_vdv(vdvv, total_h, target);
     let a8_status = Status::classify(a8v, limits.eav_a8, limits.elv_a8);
     let vdv_status = Status::classify(vdvv, limits.eav_vdv, limits.elv_vdv);
     let status = worse(a8_status, vdv_status);
@@ -680,7 +684,9 @@ mod tests {
         // VDV 10 over 1 h, exposed 16 h: 10 * 16^0.25 = 20
         assert!((vdv_exposure(1.0, 10.0, 3600.0, 16.0 * 3600.0) - 20.0).abs() < 1e-12);
         // dose reaches 21 after (21/10)^4 h
-        assert!((hours_to_vdv(10.0, 3600.0, 21.0).unwrap() - 2.1f64.powi(4)).abs() < 1e-12);
+        assert!((hours_to_vdv(10.0, 1.0, 21.0).unwrap() - 2.1f64.powi(4)).abs() < 1e-12);
+        assert_eq!(hours_to_vdv(0.0, 1.0, 21.0), None);
+        assert_eq!(hours_to_a8(0.0, 8.0, 0.5), None);
     }
 
     #[test]
@@ -797,6 +803,73 @@ mod tests {
         let sa: f64 = p.operations.iter().map(|o| o.share_a8).sum();
         assert!((sa - 1.0).abs() < 1e-12);
         assert_eq!(p.exposure.a8_axes.len(), 1);
+    }
+
+    #[test]
+    fn time_to_limits_by_both_metrics_closed_form() {
+        // one operation of 2 h: A(8) = 0.9 sqrt(2/8) = 0.45, VDV = 12 (2 h / 600 s)^(1/4)
+        let e = assess(
+            &[op("a", 2.0, [0.1, 0.1, 0.9], [1.0, 1.0, 12.0], 600.0)],
+            CombinationRule::PerAxis,
+            Limits::default(),
+        )
+        .unwrap();
+        let a8 = 0.9 * (2.0f64 / 8.0).sqrt();
+        let vdv = 12.0 * (7200.0f64 / 600.0).powf(0.25);
+        assert!((e.a8 - a8).abs() < 1e-12 && (e.vdv - vdv).abs() < 1e-12);
+        // t = T (limit/value)^2 for A(8), T (limit/value)^4 for VDV; T = 2 h
+        let t = |v: Option<f64>| v.unwrap();
+        assert!((t(e.time_to_eav_h.a8) - 2.0 * (0.5 / a8).powi(2)).abs() < 1e-9);
+        assert!((t(e.time_to_elv_h.a8) - 2.0 * (1.15 / a8).powi(2)).abs() < 1e-9);
+        assert!((t(e.time_to_eav_h.vdv) - 2.0 * (9.1 / vdv).powi(4)).abs() < 1e-9);
+        assert!((t(e.time_to_elv_h.vdv) - 2.0 * (21.0 / vdv).powi(4)).abs() < 1e-9);
+        // equivalently 8 h (EAV / k a_w)^2
+        assert!((t(e.time_to_eav_h.a8) - 8.0 * (0.5f64 / 0.9).powi(2)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn health_guidance_zones_iso_2631_1_annex_b() {
+        let z = |v| HealthZone::classify(v, HGCZ_B1_M_S2);
+        assert_eq!(z(0.42), HealthZone::BelowZone);
+        assert_eq!(z(0.43), HealthZone::CautionZone);
+        assert_eq!(z(0.87), HealthZone::CautionZone);
+        assert_eq!(z(0.88), HealthZone::AboveZone);
+        assert_eq!(z(f64::NAN), HealthZone::AboveZone);
+        let b2 = |v| HealthZone::classify(v, HGCZ_B2_VDV);
+        assert_eq!(b2(8.4), HealthZone::BelowZone);
+        assert_eq!(b2(10.0), HealthZone::CautionZone);
+        assert_eq!(b2(17.5), HealthZone::AboveZone);
+        // through assess: A(8) 0.6 (zone), VDV 20 (above)
+        let e = assess(
+            &[op("a", 8.0, [0.1, 0.1, 0.6], [1.0, 1.0, 20.0], 28800.0)],
+            CombinationRule::PerAxis,
+            Limits::default(),
+        )
+        .unwrap();
+        assert_eq!(e.hgcz_b1, HealthZone::CautionZone);
+        assert_eq!(e.hgcz_b2, HealthZone::AboveZone);
+        assert!(HealthZone::BelowZone < HealthZone::CautionZone);
+    }
+
+    #[test]
+    fn non_default_limits_decide_the_status() {
+        let o = op("a", 8.0, [0.1, 0.1, 0.6], [1.0, 1.0, 5.0], 28800.0);
+        let strict = Limits {
+            eav_a8: 0.3,
+            elv_a8: 0.55,
+            eav_vdv: 4.0,
+            elv_vdv: 6.0,
+            ..Limits::default()
+        };
+        let e = assess(std::slice::from_ref(&o), CombinationRule::PerAxis, strict).unwrap();
+        assert_eq!(e.a8_status, Status::AboveElv);
+        assert_eq!(e.vdv_status, Status::EavToElv);
+        assert_eq!(e.status, Status::AboveElv);
+        assert_eq!(e.limits, strict);
+        assert!((e.time_to_eav_h.a8.unwrap() - 8.0 * (0.3f64 / 0.6).powi(2)).abs() < 1e-9);
+        let d = assess(&[o], CombinationRule::PerAxis, Limits::default()).unwrap();
+        assert_eq!(d.status, Status::EavToElv);
+        assert_eq!(d.vdv_status, Status::BelowEav);
     }
 
     #[test]
