@@ -718,7 +718,7 @@ fn fleet_ranking_follows_the_stated_rule() {
         let (a, b) = (&w[0], &w[1]);
         // never a flagged option above an unflagged one
         assert!(
-            !(a.endstop_flag && !b.endstop_flag),
+            !a.endstop_flag || b.endstop_flag,
             "{} above {}",
             a.seat,
             b.seat
