@@ -68,7 +68,7 @@ fn resample_across_a_huge_gap_is_an_error_not_an_allocation() {
         }) => {
             assert_eq!(line, 3, "first interval is between lines 2 and 3");
             assert_eq!(column, Some(1));
-            assert!(message.contains("--resample"), "{message}");
+            assert!(message.contains("resampling"), "{message}");
         }
         other => panic!("expected a Parse error, got {other:?}"),
     }
@@ -284,6 +284,8 @@ fn unstable_seat_is_an_integration_error_in_compare() {
         masses: vec![80.0],
         preload: Preload::Tuned,
         analysis: AnalysisOptions::default(),
+        baseline: None,
+        curves: false,
     };
     let mut src = lab_source(LabClass::AG2, 20.0, 500.0, 3).unwrap();
     match compare_source(&mut src, &opts, None) {

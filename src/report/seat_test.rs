@@ -4,11 +4,16 @@
 //! fit), plus CSV/JSON files of every number drawn. Reads the result only;
 //! the numbers derived are for layout (axis ranges, trace decimation).
 
+use super::csv::csv;
 use super::html::{color, decimate, esc, legend, page_head, perr};
-use super::{csv_field, to_json};
+use super::schema::{Cell, Column};
+use super::to_json;
 use crate::error::{Error, Result};
 use crate::output::atomic_write_bytes;
+use crate::seat_test::fit::FitParam;
 use crate::seat_test::SeatTest;
+use crate::seat_test::TrPoint;
+use crate::signal::Axis;
 use plotters::prelude::*;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -128,76 +133,113 @@ pub fn table(st: &SeatTest) -> String {
     o
 }
 
-/// One CSV row per axis: SEAT, VDV ratio, a_w and VDV of both positions,
-/// resonance and peak, run consistency.
-pub fn summary_csv(st: &SeatTest) -> String {
-    let mut o = String::from(
-        "axis,seat_factor,vdv_ratio,floor_aw,seat_aw,floor_vdv,seat_vdv,resonance_hz,peak,runs,max_deviation_pct\n",
-    );
-    let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x}"));
-    for (axis, sf) in &st.seat_factor {
-        let fa = &st.floor.axes[axis].metrics;
-        let sa = &st.seat.axes[axis].metrics;
-        let tr = st.transmissibility.get(axis);
-        let _ = writeln!(
-            o,
-            "{axis},{sf},{},{},{},{},{},{},{},{},{}",
-            opt(st.vdv_ratio.get(axis).copied()),
-            fa.aw,
-            sa.aw,
-            fa.vdv,
-            sa.vdv,
-            opt(tr.and_then(|t| t.resonance_hz)),
-            opt(tr.and_then(|t| t.peak)),
-            st.runs.count,
-            opt(st.runs.max_deviation_pct.get(axis).copied()),
-        );
+/// Column of a seat-test CSV (schema style of [`super::schema`]).
+fn col<R>(key: &'static str, unit: &'static str, value: fn(&R) -> Cell) -> Column<R> {
+    Column {
+        key,
+        header: key,
+        unit,
+        value,
     }
-    o
+}
+
+/// One summary row: an axis of the test.
+pub struct AxisRow<'a> {
+    pub axis: Axis,
+    pub st: &'a SeatTest,
+}
+
+fn metric(r: &AxisRow<'_>, seat: bool, f: fn(&crate::metrics::AxisMetrics) -> f64) -> Cell {
+    let a = if seat { &r.st.seat } else { &r.st.floor };
+    Cell::opt(a.axes.get(&r.axis).map(|x| f(&x.metrics)), 4)
+}
+
+/// Summary columns: SEAT, VDV ratio, a_w and VDV of both positions,
+/// resonance and peak, run consistency.
+pub fn summary_columns<'a>() -> Vec<Column<AxisRow<'a>>> {
+    vec![
+        col("axis", "", |r| Cell::axis(Some(r.axis))),
+        col("seat_factor", "", |r| {
+            Cell::opt(r.st.seat_factor.get(&r.axis).copied(), 3)
+        }),
+        col("vdv_ratio", "", |r| {
+            Cell::opt(r.st.vdv_ratio.get(&r.axis).copied(), 3)
+        }),
+        col("floor_aw", "m/s^2", |r| metric(r, false, |m| m.aw)),
+        col("seat_aw", "m/s^2", |r| metric(r, true, |m| m.aw)),
+        col("floor_vdv", "m/s^1.75", |r| metric(r, false, |m| m.vdv)),
+        col("seat_vdv", "m/s^1.75", |r| metric(r, true, |m| m.vdv)),
+        col("resonance_hz", "Hz", |r| {
+            Cell::opt(
+                r.st.transmissibility
+                    .get(&r.axis)
+                    .and_then(|t| t.resonance_hz),
+                2,
+            )
+        }),
+        col("peak", "", |r| {
+            Cell::opt(r.st.transmissibility.get(&r.axis).and_then(|t| t.peak), 2)
+        }),
+        col("runs", "", |r| Cell::Int(r.st.runs.count as u64)),
+        col("max_deviation_pct", "%", |r| {
+            Cell::opt(r.st.runs.max_deviation_pct.get(&r.axis).copied(), 1)
+        }),
+    ]
+}
+
+/// One CSV row per axis ([`summary_columns`]).
+///
+/// # Errors
+/// Only if the CSV writer fails.
+pub fn summary_csv(st: &SeatTest) -> Result<String> {
+    let rows: Vec<AxisRow<'_>> = st
+        .seat_factor
+        .keys()
+        .map(|&axis| AxisRow { axis, st })
+        .collect();
+    csv(&summary_columns(), &rows)
 }
 
 /// Every transmissibility point: `axis,freq_hz,h1,h2,coherence,phase_deg,...`.
-pub fn transmissibility_csv(st: &SeatTest) -> String {
-    let mut o =
-        String::from("axis,freq_hz,h1,h2,coherence,phase_deg,h1_random_error,floor_psd,seat_psd\n");
-    for (axis, t) in &st.transmissibility {
-        for p in &t.points {
-            let _ = writeln!(
-                o,
-                "{axis},{},{},{},{},{},{},{},{}",
-                p.freq_hz,
-                p.h1,
-                p.h2,
-                p.coherence,
-                p.phase_deg,
-                p.h1_random_error,
-                p.floor_psd,
-                p.seat_psd
-            );
-        }
-    }
-    o
+///
+/// # Errors
+/// Only if the CSV writer fails.
+pub fn transmissibility_csv(st: &SeatTest) -> Result<String> {
+    let rows: Vec<(Axis, &TrPoint)> = st
+        .transmissibility
+        .iter()
+        .flat_map(|(a, t)| t.points.iter().map(move |p| (*a, p)))
+        .collect();
+    let cols: Vec<Column<(Axis, &TrPoint)>> = vec![
+        col("axis", "", |r| Cell::axis(Some(r.0))),
+        col("freq_hz", "Hz", |r| Cell::num(r.1.freq_hz, 2)),
+        col("h1", "", |r| Cell::num(r.1.h1, 4)),
+        col("h2", "", |r| Cell::num(r.1.h2, 4)),
+        col("coherence", "", |r| Cell::num(r.1.coherence, 4)),
+        col("phase_deg", "deg", |r| Cell::num(r.1.phase_deg, 1)),
+        col("h1_random_error", "", |r| Cell::num(r.1.h1_random_error, 4)),
+        col("floor_psd", "(m/s^2)^2/Hz", |r| Cell::num(r.1.floor_psd, 6)),
+        col("seat_psd", "(m/s^2)^2/Hz", |r| Cell::num(r.1.seat_psd, 6)),
+    ];
+    csv(&cols, &rows)
 }
 
 /// Fitted parameters: `name,value,unit,uncertainty,lower,upper,at_bound`.
-pub fn fit_csv(st: &SeatTest) -> String {
-    let mut o = String::from("name,value,unit,uncertainty,lower,upper,at_bound\n");
-    if let Some(f) = &st.fit {
-        for p in &f.parameters {
-            let _ = writeln!(
-                o,
-                "{},{},{},{},{},{},{}",
-                csv_field(&p.name),
-                p.value,
-                csv_field(&p.unit),
-                p.uncertainty.map_or(String::new(), |u| u.to_string()),
-                p.lower,
-                p.upper,
-                p.at_bound
-            );
-        }
-    }
-    o
+///
+/// # Errors
+/// Only if the CSV writer fails.
+pub fn fit_csv(st: &SeatTest) -> Result<String> {
+    let rows: Vec<&FitParam> = st.fit.iter().flat_map(|f| &f.parameters).collect();
+    let cols: Vec<Column<&FitParam>> = vec![
+        col("name", "", |p| Cell::Text(p.name.clone())),
+        col("value", "", |p| Cell::num(p.value, 4)),
+        col("unit", "", |p| Cell::Text(p.unit.clone())),
+        col("uncertainty", "", |p| Cell::opt(p.uncertainty, 4)),
+        col("lower", "", |p| Cell::num(p.lower, 4)),
+        col("upper", "", |p| Cell::num(p.upper, 4)),
+        col("at_bound", "", |p| Cell::Flag(p.at_bound)),
+    ];
+    csv(&cols, &rows)
 }
 
 type Series = (String, Vec<(f64, f64)>);
@@ -476,12 +518,12 @@ pub fn write_report(dir: &Path, st: &SeatTest) -> Result<PathBuf> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let html = render_html(st)?;
     atomic_write_bytes(&dir.join("results.json"), to_json(st)?.as_bytes())?;
-    atomic_write_bytes(&dir.join("summary.csv"), summary_csv(st).as_bytes())?;
+    atomic_write_bytes(&dir.join("summary.csv"), summary_csv(st)?.as_bytes())?;
     atomic_write_bytes(
         &dir.join("transmissibility.csv"),
-        transmissibility_csv(st).as_bytes(),
+        transmissibility_csv(st)?.as_bytes(),
     )?;
-    atomic_write_bytes(&dir.join("fit.csv"), fit_csv(st).as_bytes())?;
+    atomic_write_bytes(&dir.join("fit.csv"), fit_csv(st)?.as_bytes())?;
     if let Some(f) = &st.fit {
         atomic_write_bytes(&dir.join("fitted-seat.toml"), f.to_toml()?.as_bytes())?;
     }
