@@ -118,7 +118,7 @@ fn read(path: &Path, read: &ReadArgs, cols: [&Option<ColumnSpec>; 3]) -> anyhow:
             o.axes[i] = Some(c.clone());
         }
     }
-    let mut src = CsvSource::open(path, &o)?;
+    let mut src = CsvSource::open(path, &o).map_err(super::common::cli_error)?;
     let mut ch =
         Channels::from_source(&mut src).with_context(|| format!("reading {}", path.display()))?;
     ch.label = path.display().to_string();
@@ -265,7 +265,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let text = match args.out.format {
         Format::Table => wbv::report::seat_test::table(&st),
         Format::Json => wbv::report::to_json(&st)?,
-        Format::Csv => wbv::report::seat_test::summary_csv(&st),
+        Format::Csv => wbv::report::seat_test::summary_csv(&st)?,
     };
     emit(args.out.output.as_deref(), &text)
 }
