@@ -78,6 +78,10 @@ pub struct TaskSpec {
     /// Sample rate of the log if it has no time column.
     #[serde(default)]
     pub log_rate_hz: Option<f64>,
+    /// Precomputed result of this task (`wbv fleet --task N` JSON, relative
+    /// to the fleet file): used instead of simulating ([`crate::fleet_batch`]).
+    #[serde(default)]
+    pub result: Option<PathBuf>,
 }
 
 /// A machine.
@@ -201,7 +205,7 @@ impl Fleet {
         Ok(f)
     }
 
-    fn resolve(&self, p: &Path) -> PathBuf {
+    pub(crate) fn resolve(&self, p: &Path) -> PathBuf {
         if p.is_absolute() {
             p.to_path_buf()
         } else {
@@ -272,7 +276,8 @@ impl Fleet {
                 }
                 total += t.hours;
                 let kinds = [t.terrain.is_some(), t.profile.is_some(), t.log.is_some()];
-                if kinds.iter().filter(|&&k| k).count() != 1 {
+                let n_kinds = kinds.iter().filter(|&&k| k).count();
+                if n_kinds > 1 || (n_kinds == 0 && t.result.is_none()) {
                     return Err(cfg(src, at, "give exactly one of terrain, profile or log"));
                 }
                 if let Some(name) = &t.terrain {
@@ -283,7 +288,16 @@ impl Fleet {
                     c.parse::<LabClass>()
                         .map_err(|e| cfg(src, format!("{at}.profile"), e.to_string()))?;
                 }
-                if let Some(l) = &t.log {
+                if let Some(r) = &t.result {
+                    let p = self.resolve(r);
+                    if !p.is_file() {
+                        return Err(cfg(
+                            src,
+                            format!("{at}.result"),
+                            format!("result file {} not found", p.display()),
+                        ));
+                    }
+                } else if let Some(l) = &t.log {
                     let p = self.resolve(l);
                     if !p.is_file() {
                         return Err(cfg(
@@ -497,7 +511,13 @@ fn task_source(
     if let Some(floor) = synthetic {
         return floor.source(s.simulate_s, s.rate_hz, seed);
     }
-    let p = f.resolve(t.log.as_ref().expect("validated: one source kind"));
+    let Some(log) = t.log.as_ref() else {
+        return Err(Error::input(format!(
+            "machine `{}`, task `{}`: no terrain, profile or log to simulate (its `result` is read by the fleet reduce)",
+            m.name, t.name
+        )));
+    };
+    let p = f.resolve(log);
     let opts = CsvOptions {
         rate: t.log_rate_hz,
         ..Default::default()
@@ -527,22 +547,7 @@ pub fn run_fleet(
             machines.push(r);
         }
     }
-    let baseline = machines
-        .first()
-        .and_then(|m| m.tasks.first())
-        .and_then(|t| t.comparison.baseline.clone());
-    let operators = operator_days(f, &machines, baseline.as_deref(), analysis.limits)?;
-    let ids = crate::compare::option_ids(&seats);
-    let summary = summarize(&ids, &operators, &machines);
-    Ok(FleetResult {
-        source: f.source_name.clone(),
-        machines,
-        operators,
-        summary,
-        combination_rule: CombinationRule::PerAxis.describe().to_string(),
-        baseline,
-        ranking_rule: crate::compare::ranking_rule(),
-    })
+    crate::fleet_batch::reduce(f, &seats, machines, analysis.limits)
 }
 
 /// Compare every task of one machine over the masses of its operators
@@ -558,14 +563,7 @@ fn run_machine(
     on_task: &dyn Fn(&str, &str),
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Result<Option<MachineResult>> {
-    let mut masses: Vec<f64> = f
-        .operators
-        .iter()
-        .filter(|o| o.drives(&m.name))
-        .map(|o| o.mass_kg)
-        .collect();
-    masses.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
-    masses.dedup();
+    let masses = machine_masses(f, m);
     if masses.is_empty() {
         return Ok(None);
     }
@@ -581,26 +579,7 @@ fn run_machine(
     let mut tasks = Vec::new();
     for (ti, t) in m.tasks.iter().enumerate() {
         on_task(&m.name, &t.name);
-        let mut src = task_source(f, m, t, f.settings.seed + 100 * mi as u64 + ti as u64)?;
-        let opts = CompareOptions {
-            seats: seats.to_vec(),
-            masses: masses.clone(),
-            preload: f.settings.preload,
-            analysis: AnalysisOptions {
-                exposure_s: t.hours * 3600.0,
-                ..analysis.clone()
-            },
-            baseline: f.settings.baseline.clone(),
-            curves: false,
-        };
-        let mut comparison =
-            compare_source(src.as_mut(), &opts, progress).map_err(|e| match e {
-                Error::Input { path, message } => Error::Input {
-                    path,
-                    message: format!("machine `{}`, task `{}`: {message}", m.name, t.name),
-                },
-                other => other,
-            })?;
+        let mut comparison = run_task(f, mi, ti, seats, &masses, analysis, progress)?;
         comparison.transmissibility = curves.clone();
         tasks.push(TaskResult {
             name: t.name.clone(),
@@ -614,11 +593,60 @@ fn run_machine(
     }))
 }
 
+/// Operator masses of machine `m`, ascending, without repeats (empty when
+/// nobody drives it).
+pub(crate) fn machine_masses(f: &Fleet, m: &MachineSpec) -> Vec<f64> {
+    let mut masses: Vec<f64> = f
+        .operators
+        .iter()
+        .filter(|o| o.drives(&m.name))
+        .map(|o| o.mass_kg)
+        .collect();
+    masses.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
+    masses.dedup();
+    masses
+}
+
+/// The comparison of task `ti` of machine `mi` over `masses` (the map step
+/// of a fleet: independent of every other task).
+pub(crate) fn run_task(
+    f: &Fleet,
+    mi: usize,
+    ti: usize,
+    seats: &[SeatModel],
+    masses: &[f64],
+    analysis: &AnalysisOptions,
+    progress: Option<&(dyn Fn(u64) + Sync)>,
+) -> Result<Comparison> {
+    let (m, t) = (&f.machines[mi], &f.machines[mi].tasks[ti]);
+    {
+        let mut src = task_source(f, m, t, f.settings.seed + 100 * mi as u64 + ti as u64)?;
+        let opts = CompareOptions {
+            seats: seats.to_vec(),
+            masses: masses.to_vec(),
+            preload: f.settings.preload,
+            analysis: AnalysisOptions {
+                exposure_s: t.hours * 3600.0,
+                ..analysis.clone()
+            },
+            baseline: f.settings.baseline.clone(),
+            curves: false,
+        };
+        compare_source(src.as_mut(), &opts, progress).map_err(|e| match e {
+            Error::Input { path, message } => Error::Input {
+                path,
+                message: format!("machine `{}`, task `{}`: {message}", m.name, t.name),
+            },
+            other => other,
+        })
+    }
+}
+
 /// Each operator's day on each machine they drive, per seat option: the
 /// tasks combined per axis (`wbv daily` rules) with the evaluation's limits.
-fn operator_days(
+pub(crate) fn operator_days(
     f: &Fleet,
-    machines: &[MachineResult],
+    machines: &[crate::fleet_batch::MachineDigest],
     baseline: Option<&str>,
     limits: Limits,
 ) -> Result<Vec<OperatorResult>> {
@@ -685,10 +713,10 @@ fn operator_days(
 }
 
 /// Fleet figures per option, ranked by [`crate::compare::ranking_rule`].
-fn summarize(
+pub(crate) fn summarize(
     ids: &[String],
     operators: &[OperatorResult],
-    machines: &[MachineResult],
+    machines: &[crate::fleet_batch::MachineDigest],
 ) -> Vec<OptionSummary> {
     let mut summary: Vec<OptionSummary> = ids
         .iter()

@@ -39,6 +39,7 @@ pub mod compare;
 pub mod error;
 pub mod exposure;
 pub mod fleet;
+pub mod fleet_batch;
 pub mod metrics;
 pub mod output;
 pub mod report;

@@ -166,6 +166,8 @@ struct CompareOpts {
     seats: Vec<String>,
     masses: Vec<f64>,
     fixed_preload: bool,
+    /// `--baseline`: the option the others are compared against.
+    baseline: Option<String>,
 }
 
 impl Default for CompareOpts {
@@ -176,6 +178,7 @@ impl Default for CompareOpts {
                 .to_vec(),
             masses: DEFAULT_MASSES_KG.to_vec(),
             fixed_preload: false,
+            baseline: None,
         }
     }
 }
@@ -246,6 +249,8 @@ fn compare_any<'py>(
                 Preload::Tuned
             },
             analysis,
+            baseline: c.baseline,
+            curves: false,
         };
         let mut src: Box<dyn Source + Send + '_> = match floor {
             Floor::Arrays(v, fs) => Box::new(ViewSource::new(v, fs)),
@@ -463,6 +468,93 @@ fn terrain<'py>(
     Ok(d.into_any())
 }
 
+fn load_fleet(path: &Path) -> PyResult<wbv::fleet::Fleet> {
+    wbv::fleet::Fleet::from_file(path).py_err()
+}
+
+fn fleet_options(
+    py: Python<'_>,
+    options: Option<&Bound<'_, PyDict>>,
+) -> PyResult<wbv::analysis::AnalysisOptions> {
+    let mut kw = Kwargs::new(py, options)?;
+    let eval: EvalOpts = kw.take()?;
+    kw.finish()?;
+    eval.options(8.0 * 3600.0)
+}
+
+/// The map jobs of a fleet file (`wbv fleet FLEET.toml --plan`).
+#[pyfunction]
+fn fleet_plan<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyAny>> {
+    let f = load_fleet(&path)?;
+    to_py(py, &wbv::fleet_batch::plan(&f))
+}
+
+/// Map: run job `index` of a fleet (`wbv fleet FLEET.toml --task N`).
+#[pyfunction]
+#[pyo3(signature = (path, index, /, **options))]
+fn fleet_task<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    index: usize,
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let analysis = fleet_options(py, options)?;
+    let outcome = py.detach(|| -> PyResult<_> {
+        let f = load_fleet(&path)?;
+        wbv::fleet_batch::run_planned(&f, index, &analysis, None).py_err()
+    })?;
+    to_py(py, &outcome)
+}
+
+/// Reduce: operators' days and the fleet summary from the results of
+/// `fleet_task` (any order), as `wbv fleet FLEET.toml --from-results DIR`.
+#[pyfunction]
+#[pyo3(signature = (path, results, /, **options))]
+fn fleet_reduce<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    results: Vec<Bound<'py, PyAny>>,
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let analysis = fleet_options(py, options)?;
+    let outcomes = results
+        .iter()
+        .map(|r| pythonize::depythonize::<serde_json::Value>(r))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| option_error(format!("a task result is not a `fleet_task` dict: {e}")))?;
+    let (_, json) = py.detach(|| -> PyResult<_> {
+        let f = load_fleet(&path)?;
+        wbv::fleet_batch::reduce_outcomes(&f, outcomes, analysis.limits, &|i| {
+            format!("result of task {i}")
+        })
+        .py_err()
+    })?;
+    to_py(py, &json)
+}
+
+/// A whole fleet on this machine (`wbv fleet FLEET.toml --format json`).
+#[pyfunction]
+#[pyo3(signature = (path, /, **options))]
+fn fleet<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let analysis = fleet_options(py, options)?;
+    let json = py.detach(|| -> PyResult<_> {
+        let f = load_fleet(&path)?;
+        if wbv::fleet_batch::has_stored(&f) {
+            let (_, json) =
+                wbv::fleet_batch::run_with_stored(&f, &analysis, &|_, _| {}, None).py_err()?;
+            Ok(json)
+        } else {
+            let r = wbv::fleet::run_fleet(&f, &analysis, false, &|_, _| {}, None).py_err()?;
+            serde_json::to_value(&r).map_err(|e| option_error(format!("serialising: {e}")))
+        }
+    })?;
+    to_py(py, &json)
+}
+
 /// The list of seat presets.
 #[pyfunction]
 fn seat_presets() -> Vec<&'static str> {
@@ -486,6 +578,10 @@ fn _wbv(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(compare_synthetic, m)?)?;
     m.add_function(wrap_pyfunction!(seat_response, m)?)?;
     m.add_function(wrap_pyfunction!(terrain, m)?)?;
+    m.add_function(wrap_pyfunction!(fleet_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(fleet_task, m)?)?;
+    m.add_function(wrap_pyfunction!(fleet_reduce, m)?)?;
+    m.add_function(wrap_pyfunction!(fleet, m)?)?;
     m.add_function(wrap_pyfunction!(seat_presets, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     Ok(())

@@ -43,6 +43,10 @@ __all__ = [
     "compare",
     "seat_response",
     "terrain",
+    "fleet",
+    "fleet_plan",
+    "fleet_task",
+    "fleet_reduce",
     "seat_presets",
     "__version__",
 ]
@@ -310,6 +314,51 @@ def terrain(**options: Any) -> dict:
     if isinstance(options.get("vehicle"), _os.PathLike):
         options["vehicle"] = _os.fspath(options["vehicle"])
     return _wbv.terrain(**options)
+
+
+def fleet(path: Union[str, "_os.PathLike[str]"], **options: Any) -> dict:
+    """A whole fleet assessment on this machine, as ``wbv fleet FLEET.toml
+    --format json``: every task compared (map), then operators' days and the
+    fleet summary (reduce). Options: the evaluation options of
+    :func:`analyze` (``exposure_time`` is ignored: each task has its hours).
+
+    Example::
+
+        >>> f = wbv.fleet("examples/fleet.toml")
+        >>> [(s["seat"], s["rank"], s["mean_a8"]) for s in f["summary"]]
+    """
+    return _wbv.fleet(_os.fspath(path), **_options(options))
+
+
+def fleet_plan(path: Union[str, "_os.PathLike[str]"]) -> list:
+    """The map jobs of a fleet file, as ``wbv fleet FLEET.toml --plan``: one
+    dict per task of a machine somebody drives (``index``, ``machine``,
+    ``task``, ``hours``, ``masses_kg``, ``input``)."""
+    return _wbv.fleet_plan(_os.fspath(path))
+
+
+def fleet_task(path: Union[str, "_os.PathLike[str]"], index: int, **options: Any) -> dict:
+    """Map: run job ``index`` of :func:`fleet_plan` (one retrofit comparison
+    of one task log), as ``wbv fleet FLEET.toml --task N``. Releases the GIL;
+    independent of every other job, so it runs on any Dask worker.
+
+    Example (Dask)::
+
+        >>> futures = client.map(wbv.fleet_task, [path] * n, range(n))
+        >>> fleet = wbv.fleet_reduce(path, client.gather(futures))
+    """
+    return _wbv.fleet_task(_os.fspath(path), int(index), **_options(options))
+
+
+def fleet_reduce(
+    path: Union[str, "_os.PathLike[str]"], results: Iterable[Mapping[str, Any]], **options: Any
+) -> dict:
+    """Reduce: operators' days and the fleet summary from the results of
+    :func:`fleet_task` (one per job, any order), as ``wbv fleet FLEET.toml
+    --from-results DIR``; identical to :func:`fleet` on one machine. Each
+    result is checked against the fleet file (machine, task, hours, every
+    seat x mass it needs)."""
+    return _wbv.fleet_reduce(_os.fspath(path), [_plain(r) for r in results], **_options(options))
 
 
 def seat_presets() -> Sequence[str]:

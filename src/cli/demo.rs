@@ -37,6 +37,7 @@ pub fn demo_fleet(simulate_s: f64) -> Fleet {
         profile: None,
         log: None,
         log_rate_hz: None,
+        result: None,
     };
     let op = |name: &str, mass: f64| OperatorSpec {
         name: name.into(),

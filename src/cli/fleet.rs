@@ -14,7 +14,14 @@ use wbv::fleet::{run_fleet, Fleet, FleetResult};
 
 Examples:
   wbv fleet examples/fleet.toml
-  wbv fleet examples/fleet.toml --report fleet-report/ --format json -o fleet.json"
+  wbv fleet examples/fleet.toml --report fleet-report/ --format json -o fleet.json
+
+Map/reduce on a batch engine (docs/scale.md): --plan lists the jobs, --task N runs one
+and writes its JSON, --from-results DIR reduces DIR/task-N.json without simulating:
+  wbv fleet fleet.toml --plan
+  wbv fleet fleet.toml --task 3 -o results/task-3.json
+  wbv fleet fleet.toml --from-results results/ --format json -o fleet.json
+A task may also give `result = \"task.json\"` (a stored --task output) instead of simulating."
 )]
 pub struct Args {
     /// Fleet description (TOML).
@@ -23,6 +30,8 @@ pub struct Args {
     pub eval: EvalArgs,
     #[command(flatten)]
     pub out: ReportArgs,
+    #[command(flatten)]
+    pub batch: super::fleet_batch::BatchArgs,
 }
 
 /// Run a fleet with progress and optional report (shared with `demo`).
@@ -52,6 +61,16 @@ pub fn run_with_report(
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     let fleet = Fleet::from_file(&args.fleet)?;
+    if args.batch.active() || wbv::fleet_batch::has_stored(&fleet) {
+        return super::fleet_batch::run(
+            &fleet,
+            &args.batch,
+            &args.eval,
+            args.out.report.as_deref(),
+            args.out.format,
+            args.out.output.as_deref(),
+        );
+    }
     let result = run_with_report(
         &fleet,
         &args.eval,

@@ -7,6 +7,7 @@ pub mod compare;
 pub mod daily;
 pub mod demo;
 pub mod fleet;
+pub mod fleet_batch;
 pub mod profile;
 pub mod terrain;
 pub mod transmissibility;
