@@ -41,6 +41,7 @@ pub mod duration;
 pub mod error;
 pub mod exposure;
 pub mod fleet;
+pub mod fleet_batch;
 pub mod metrics;
 pub mod output;
 pub mod report;

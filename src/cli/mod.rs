@@ -8,6 +8,7 @@ pub mod compare;
 pub mod daily;
 pub mod demo;
 pub mod fleet;
+pub mod fleet_batch;
 pub mod profile;
 pub mod seat_test;
 pub mod terrain;
