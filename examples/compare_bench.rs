@@ -53,7 +53,7 @@ fn run(bin: &Path, hours: f64, out: &Path) -> Run {
     let t = Instant::now();
     let mut child = Command::new(bin)
         .args(["compare", "--terrain", "farm-track", "--sample-rate", "500"])
-        .args(["--duration", &format!("{}", hours * 3600.0)])
+        .args(["--duration", &format!("{}s", hours * 3600.0)])
         .args(["--format", "json", "-o"])
         .arg(out)
         .env("RAYON_NUM_THREADS", "2")
