@@ -574,8 +574,14 @@ fn transmissibility_points_csv_and_table_match_the_json() {
 
 #[test]
 fn comparison_aggregates_recomputed_from_the_json() {
-    let c = comparison(Limits::default(), false);
-    let j = serde_json::to_value(&c).unwrap();
+    // a farm track (y sets A(8)) and a vertical lab input (z sets it)
+    for src in [floor(), lab_floor()] {
+        check_aggregates(&comparison_on(src, Limits::default(), false));
+    }
+}
+
+fn check_aggregates(c: &Comparison) {
+    let j = serde_json::to_value(c).unwrap();
     let floor_z = &j["floor"]["axes"]["z"];
     let res = j["results"].as_array().unwrap();
     for r in res {
