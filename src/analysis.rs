@@ -74,6 +74,9 @@ pub struct AnalysisOptions {
     pub history: bool,
     /// Action/limit values.
     pub limits: Limits,
+    /// Keep the energies of consecutive segments of this length, s (for the
+    /// sampling uncertainty of `wbv assess`); None: not kept.
+    pub segment_s: Option<f64>,
 }
 
 impl Default for AnalysisOptions {
@@ -88,6 +91,7 @@ impl Default for AnalysisOptions {
             spectrum: false,
             history: false,
             limits: Limits::default(),
+            segment_s: None,
         }
     }
 }
@@ -103,6 +107,10 @@ pub struct InputInfo {
     /// Free-form notes on how the input was read (columns, units).
     #[serde(default)]
     pub notes: Vec<String>,
+    /// Source column, sign and units of each axis read from a log (empty
+    /// for synthetic sources).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub columns: BTreeMap<String, crate::signal::SourceColumn>,
 }
 
 impl InputInfo {
@@ -114,6 +122,7 @@ impl InputInfo {
             samples,
             duration_s: samples as f64 / fs,
             notes: Vec::new(),
+            columns: BTreeMap::new(),
         }
     }
 }
@@ -241,6 +250,9 @@ pub struct AxisResult {
     /// 1 s linear running r.m.s., one value per second (only with history).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub running_rms_1s: Option<Vec<f32>>,
+    /// Energies of consecutive segments (only with `segment_s`).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub segments: Option<crate::metrics::Segments>,
     /// 1/3-octave spectrum (only with `spectrum`).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub spectrum: Option<BandSpectrum>,
@@ -447,6 +459,16 @@ impl AnalysisSink {
             if opts.history {
                 acc = acc.with_history();
             }
+            if let Some(l) = opts.segment_s {
+                if !(l.is_finite() && l > 0.0) {
+                    return Err(Error::Argument {
+                        what: "segment length".into(),
+                        value: l.to_string(),
+                        message: "must be a positive number of seconds".into(),
+                    });
+                }
+                acc = acc.with_segments(l);
+            }
             chains[i] = Some(Chain {
                 held: (opts.method == Method::Fft).then(Vec::new),
                 weighting: opts.weightings[i],
@@ -540,6 +562,7 @@ impl AnalysisSink {
                     k: opts.k[i],
                     advisories: Advisory::of_metrics(&metrics),
                     running_rms_1s: chain.acc.history().map(|h| h.to_vec()),
+                    segments: chain.acc.segments().cloned(),
                     spectrum,
                     metrics,
                     weighting_max_deviation_db: chain.deviation_db,
@@ -713,6 +736,37 @@ pub fn analyze_source_threaded(
     })?;
     let samples = sink.samples();
     sink.finish(InputInfo::new(label, fs, samples))
+}
+
+/// Analyse one log file: read it with `csv`, analyse with `opts`, and note
+/// how it was read (`input.notes`, `input.columns`).
+///
+/// # Errors
+/// Any error of [`crate::signal::CsvSource::open`] or [`analyze_source`].
+pub fn analyze_log(
+    path: &std::path::Path,
+    csv: &crate::signal::CsvOptions,
+    opts: &AnalysisOptions,
+) -> Result<Analysis> {
+    let mut src = crate::signal::CsvSource::open(path, csv)?;
+    let mut a = analyze_source(&mut src, opts, None)?;
+    a.input.notes.extend(src.reading_notes());
+    a.input.columns = src.columns();
+    Ok(a)
+}
+
+/// [`analyze_log`] for several files in parallel (rayon); one result per
+/// file in input order, a failing file does not stop the others.
+pub fn analyze_logs(
+    paths: &[std::path::PathBuf],
+    csv: &crate::signal::CsvOptions,
+    opts: &AnalysisOptions,
+) -> Vec<Result<Analysis>> {
+    use rayon::prelude::*;
+    paths
+        .par_iter()
+        .map(|p| analyze_log(p, csv, opts))
+        .collect()
 }
 
 #[cfg(test)]

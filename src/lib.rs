@@ -35,18 +35,22 @@
 #![allow(clippy::needless_range_loop)] // per-axis loops index parallel [_; 3] arrays
 
 pub mod analysis;
+pub mod assess;
 pub mod compare;
+pub mod duration;
 pub mod error;
 pub mod exposure;
 pub mod fleet;
+pub mod fleet_batch;
 pub mod metrics;
 pub mod output;
 pub mod report;
 pub mod seat;
+pub mod seat_test;
 pub mod signal;
 pub mod sim;
 pub mod spectral;
 pub mod terrain;
 pub mod weighting;
 
-pub use error::{Error, Result};
+pub use error::{Error, Fix, Result};

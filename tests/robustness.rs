@@ -68,7 +68,7 @@ fn resample_across_a_huge_gap_is_an_error_not_an_allocation() {
         }) => {
             assert_eq!(line, 3, "first interval is between lines 2 and 3");
             assert_eq!(column, Some(1));
-            assert!(message.contains("--resample"), "{message}");
+            assert!(message.contains("resampling"), "{message}");
         }
         other => panic!("expected a Parse error, got {other:?}"),
     }
@@ -349,7 +349,7 @@ fn cli_unstable_seat_exits_2_and_writes_nothing() {
             "--profile",
             "AG2",
             "--duration",
-            "20",
+            "20s",
             "--seats",
             "stock-foam,bad.toml",
             "--masses",
@@ -430,7 +430,7 @@ fn outputs_are_byte_identical_across_thread_counts_and_runs() {
             "--profile",
             "AG2",
             "--duration",
-            "60",
+            "60s",
             "--format",
             "json",
         ],
@@ -439,7 +439,7 @@ fn outputs_are_byte_identical_across_thread_counts_and_runs() {
             "--terrain",
             "farm-track",
             "--duration",
-            "30",
+            "30s",
             "--seats",
             "stock-foam,qzs",
             "--format",

@@ -49,6 +49,7 @@ impl ReadOpts {
             ignore_time: self.no_time,
             resample: self.resample,
             block_len: None,
+            ..CsvOptions::default()
         })
     }
 }

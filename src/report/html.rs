@@ -22,12 +22,12 @@ use std::path::{Path, PathBuf};
 /// Most points drawn per running-r.m.s. trace.
 pub const MAX_TRACE_POINTS: usize = 1500;
 
-fn perr<E: std::fmt::Display>(e: E) -> Error {
+pub(crate) fn perr<E: std::fmt::Display>(e: E) -> Error {
     Error::input(format!("chart: {e}"))
 }
 
 /// Draw the series legend (upper right, framed) of a chart.
-fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+pub(crate) fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
 ) -> Result<()> {
     chart
@@ -75,7 +75,7 @@ pub fn html_table<R>(cols: &[Column<R>], rows: &[R]) -> String {
     h
 }
 
-fn color(i: usize) -> RGBColor {
+pub(crate) fn color(i: usize) -> RGBColor {
     const C: [RGBColor; 8] = [
         RGBColor(31, 119, 180),
         RGBColor(214, 39, 40),
@@ -279,7 +279,7 @@ fn spectra_svg(c: &Comparison, mass: f64) -> Result<String> {
 }
 
 /// Decimate a 1 s trace to at most `MAX_TRACE_POINTS` (max per bin).
-fn decimate(h: &[f32]) -> Vec<(f64, f64)> {
+pub(crate) fn decimate(h: &[f32]) -> Vec<(f64, f64)> {
     let bin = h.len().div_ceil(MAX_TRACE_POINTS).max(1);
     h.chunks(bin)
         .enumerate()
@@ -354,7 +354,7 @@ fn running_svg(c: &Comparison, mass: f64) -> Result<String> {
     Ok(svg)
 }
 
-fn esc(s: &str) -> String {
+pub(crate) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
@@ -455,7 +455,7 @@ figure { margin: 1.5em 0; } .note { color: #555; font-size: 13px; }
 </style>
 <script>window.wbvErrors = []; window.addEventListener('error', function (e) { window.wbvErrors.push(String(e.message)); });</script>"#;
 
-fn page_head(title: &str) -> String {
+pub(crate) fn page_head(title: &str) -> String {
     format!("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{t}</title>\n{STYLE}\n</head><body>\n<h1>{t}</h1>\n", t = esc(title))
 }
 
