@@ -519,6 +519,37 @@ fn csv_seeds() -> Vec<Vec<u8>> {
     seeds.push(generated_log(1100, 250.0, ",", false));
     seeds.push(generated_log(1030, 200.0, ";", true));
     seeds.push(generated_log(300, 500.0, "\t", false));
+    // issue-9 reader paths: blank-separated, UTF-16 with BOM, units row,
+    // date-time and millisecond time columns, numpy comment header
+    seeds.push(generated_log(600, 500.0, "  ", false));
+    let utf16 = String::from_utf8(generated_log(300, 250.0, ";", true)).unwrap();
+    let mut u = vec![0xFF, 0xFE];
+    for c in utf16.encode_utf16() {
+        u.extend_from_slice(&c.to_le_bytes());
+    }
+    seeds.push(u);
+    let mut dt = String::from("# units: g\n# sample_rate_hz: 250\nTimestamp,x,z\ns,g,g\n");
+    let mut ms = String::from("time_ms,x,z\n");
+    let mut np = String::from("# t x z\n");
+    for i in 0..400u32 {
+        let ts = i * 4;
+        dt.push_str(&format!(
+            "2024-05-01T10:00:{:02}.{:03}Z,0.01,1.0{}\n",
+            ts / 1000,
+            ts % 1000,
+            i % 7
+        ));
+        ms.push_str(&format!("{ts},0.1,9.8{}\n", i % 5));
+        np.push_str(&format!(
+            "{:.6e} {:.6e} {:.6e}\n",
+            ts as f64 / 1000.0,
+            0.1,
+            9.8 + (i % 3) as f64 * 0.01
+        ));
+    }
+    seeds.push(dt.into_bytes());
+    seeds.push(ms.into_bytes());
+    seeds.push(np.into_bytes());
     // head of the shipped sample log (metadata, g units, 500 Hz)
     let log = std::fs::read(Path::new(MANIFEST).join("profiles/logs/tractor-field.csv")).unwrap();
     let cut = log

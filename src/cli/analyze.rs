@@ -242,7 +242,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Ok(match args.format {
             Format::Table => wbv::report::analysis_table(a),
             Format::Json => wbv::report::to_json(a)?,
-            Format::Csv => wbv::report::analysis_csv(a),
+            Format::Csv => wbv::report::analysis_csv(a)?,
         })
     };
     let single = args.input.len() == 1 && !args.input[0].is_dir();

@@ -30,6 +30,8 @@
 //! Presets live in `profiles/seats/*.toml` (embedded at compile time) and
 //! document where each number comes from.
 
+pub mod retrofit;
+
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -433,12 +435,28 @@ pub struct SeatModel {
     /// Moving mass of the seat suspension m2 (kg), required for 2DOF.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub suspension_mass_kg: Option<f64>,
+    /// The file the model was read from (None for a preset or TOML text).
+    #[serde(skip)]
+    pub source: Option<std::path::PathBuf>,
     /// Upper stage (cushion), between the operator and m2 (or the floor).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cushion: Option<Stage>,
     /// Lower stage (suspension), between m2 (or the operator) and the floor.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub suspension: Option<Stage>,
+    /// Parameters `wbv seat-test --fit FILE` calibrates (see
+    /// [`crate::seat_test::fit`]); ignored by every other command.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fit: Option<FitSpec>,
+}
+
+/// `[fit]` table of a seat TOML: which parameters are free in a calibration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FitSpec {
+    /// Parameter names, e.g. `"suspension.k_n_m"`, `"suspension.damping_ns_m"`,
+    /// `"suspension.friction.force_n"`, `"cushion.k_n_m"`, `"cushion.damping_ns_m"`.
+    pub free: Vec<String>,
 }
 
 /// Names of the built-in presets.
@@ -513,7 +531,9 @@ impl SeatModel {
     /// field for unknown keys, missing keys or invalid values.
     pub fn from_toml_file(path: &Path) -> Result<SeatModel> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        Self::from_toml_str(&text, &path.display().to_string())
+        let mut m = Self::from_toml_str(&text, &path.display().to_string())?;
+        m.source = Some(path.to_path_buf());
+        Ok(m)
     }
 
     /// Parse and validate a model from TOML text; `source_name` is used in
