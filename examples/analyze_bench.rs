@@ -7,7 +7,8 @@
 //!    to a temp directory (about 1 GB for 8 h at 1 kHz);
 //! 2. runs the real `wbv analyze` binary on it and reports wall time, rows/s
 //!    and peak RSS (VmHWM, polled from /proc);
-//! 3. times, in this process, CSV parsing alone and the weighting+metrics
+//! 3. times, in this process, CSV parsing alone (comma-separated, then the
+//!    same rows blank-separated, with the ratio) and the weighting+metrics
 //!    kernel alone (in-memory), each against a baseline measured here: reading
 //!    the file's bytes, and a plain sum-of-squares loop over the same samples.
 
@@ -148,6 +149,43 @@ fn main() {
         "CSV parsing alone: {t_parse:.2} s, {:.2} M rows/s",
         n as f64 / t_parse / 1e6
     );
+
+    // 2b. The same rows separated by blanks (numpy savetxt / tram-log style):
+    // the issue-9 target is the comma speed within 10 %.
+    let ws = dir.path().join("bench_ws.txt");
+    {
+        let text = std::fs::File::open(&log).unwrap();
+        let mut r = std::io::BufReader::with_capacity(1 << 20, text);
+        let mut w = std::io::BufWriter::with_capacity(1 << 20, std::fs::File::create(&ws).unwrap());
+        let mut chunk = vec![0u8; 1 << 20];
+        loop {
+            let k = std::io::Read::read(&mut r, &mut chunk).unwrap();
+            if k == 0 {
+                break;
+            }
+            for c in &mut chunk[..k] {
+                if *c == b',' {
+                    *c = b' ';
+                }
+            }
+            w.write_all(&chunk[..k]).unwrap();
+        }
+        w.flush().unwrap();
+    }
+    let t = Instant::now();
+    let mut src = CsvSource::open(&ws, &CsvOptions::default()).expect("open ws");
+    let mut m_ws = 0u64;
+    while src.next_block(&mut b).expect("parse ws") {
+        m_ws += b.len() as u64;
+    }
+    let t_ws = t.elapsed().as_secs_f64();
+    assert_eq!(m_ws, n, "same rows");
+    println!(
+        "blank-separated parsing alone: {t_ws:.2} s, {:.2} M rows/s, {:.2}x the comma time",
+        m_ws as f64 / t_ws / 1e6,
+        t_ws / t_parse
+    );
+    let _ = std::fs::remove_file(&ws);
 
     // 3. Kernel alone: 3 axes x 10 M samples in memory.
     let m = 10_000_000usize;
