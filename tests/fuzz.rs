@@ -1414,12 +1414,14 @@ fn durations_and_masses_round_trip() {
             }
             expect += v * f;
         }
+        // a bare number (no unit at all) is refused since issue 9
+        let bare = parts.len() == 1 && parts[0].2 == 3;
         match wbv::exposure::parse_duration(&text) {
             Ok(v) => prop_assert!(
-                (v - expect).abs() <= 1e-9 * expect.max(1.0),
+                !bare && (v - expect).abs() <= 1e-9 * expect.max(1.0),
                 "{text}: {v} vs {expect}"
             ),
-            Err(e) => prop_assert!(expect == 0.0, "{text}: {e}"),
+            Err(e) => prop_assert!(expect == 0.0 || bare, "{text}: {e}"),
         }
         let list: Vec<String> = masses.iter().map(|m| format!("{m}")).collect();
         let got = wbv::compare::parse_masses(&list.join(", ")).unwrap();
