@@ -35,10 +35,13 @@
 #![allow(clippy::needless_range_loop)] // per-axis loops index parallel [_; 3] arrays
 
 pub mod analysis;
+pub mod assess;
 pub mod compare;
+pub mod duration;
 pub mod error;
 pub mod exposure;
 pub mod fleet;
+pub mod fleet_batch;
 pub mod metrics;
 pub mod output;
 pub mod report;
