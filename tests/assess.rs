@@ -553,3 +553,113 @@ fn report_formats_agree_and_render() {
     );
     render_in_chromium(&chrome, &rep, &html, figures, dir.path());
 }
+
+#[test]
+fn typed_in_magnitudes_and_quick_reports() {
+    // the HSE calculator case: 0.3, 0.2, 0.6 m/s^2 for 4 h -> A(8) = max(1.4*0.3, 1.4*0.2, 0.6) sqrt(4/8)
+    let j = json_of(&["daily", "--aw", "0.3,0.2,0.6@4h", "--format", "json"]);
+    let a8 = j["exposure"]["a8"].as_f64().unwrap();
+    assert!(close(a8, 0.6 * 0.5f64.sqrt(), 1e-12), "{a8}");
+    assert!(close(
+        j["exposure"]["points"].as_f64().unwrap(),
+        100.0 * (a8 / 0.5).powi(2),
+        1e-12
+    ));
+    // with a log: the typed-in operation adds in quadrature to the log's
+    let both = json_of(&[
+        "daily",
+        "--aw",
+        "-,-,0.6@4h",
+        &format!("{LOG}=2h"),
+        "--units",
+        "g",
+        "--format",
+        "json",
+    ]);
+    let log = json_of(&[
+        "daily",
+        &format!("{LOG}=2h"),
+        "--units",
+        "g",
+        "--format",
+        "json",
+    ]);
+    let z_log = log["exposure"]["a8_per_axis"][2].as_f64().unwrap();
+    let z = both["exposure"]["a8_per_axis"][2].as_f64().unwrap();
+    assert!(close(z, (z_log.powi(2) + 0.18).sqrt(), 1e-12));
+    for (args, needle) in [
+        (vec!["daily", "--aw", "0.3,0.2@4h"], "x, y and z"),
+        (vec!["daily", "--aw", "0.3,0.2,abc@4h"], "abc"),
+        (vec!["daily", "--aw", "0.3,0.2,0.6"], "X,Y,Z@DURATION"),
+        (vec!["daily", "--aw", "-,-,-@1h"], "at least one axis"),
+    ] {
+        expect_error(&wbv(&args), &[needle]);
+    }
+    // quick reports of analyze and daily: the same files as wbv assess
+    let log_op = format!("{LOG}=2h");
+    let dir = tempfile::tempdir().unwrap();
+    for (name, args) in [
+        (
+            "an",
+            vec!["analyze", LOG, "--units", "g", "--exposure-time", "3h"],
+        ),
+        (
+            "da",
+            vec!["daily", "--aw", "0.3,0.2,0.6@4h", "--units", "g"],
+        ),
+    ] {
+        let rep = dir.path().join(name);
+        let mut a = args.clone();
+        a.push(if name == "da" {
+            log_op.as_str()
+        } else {
+            "--spectrum"
+        });
+        let rep_s = rep.to_str().unwrap().to_string();
+        a.extend(["--report", rep_s.as_str()]);
+        let out = wbv(&a);
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        for f in ["report.html", "report.pdf", "assessment.json", "daily.csv"] {
+            assert!(rep.join(f).is_file(), "{name}: {f}");
+        }
+        let j: Value =
+            serde_json::from_str(&std::fs::read_to_string(rep.join("assessment.json")).unwrap())
+                .unwrap();
+        assert_eq!(j["assessment"]["site"], "not stated");
+        assert_eq!(j["operations"][0]["duration_source"], "stated");
+        if name == "an" {
+            let an = json_of(&[
+                "analyze",
+                LOG,
+                "--units",
+                "g",
+                "--exposure-time",
+                "3h",
+                "--format",
+                "json",
+            ]);
+            assert!(close(
+                j["daily"]["a8"].as_f64().unwrap(),
+                an["exposure"]["a8"].as_f64().unwrap(),
+                1e-12
+            ));
+        }
+    }
+    expect_error(
+        &wbv(&[
+            "analyze",
+            LOG,
+            "--units",
+            "g",
+            "--k",
+            "x=1",
+            "--report",
+            dir.path().join("k").to_str().unwrap(),
+        ]),
+        &["--report uses the standard health evaluation"],
+    );
+}

@@ -243,6 +243,8 @@ pub enum DurationSource {
     Interviewed,
     /// Machine records (engine hours, GPS).
     Telematics,
+    /// Given on the command line (`wbv analyze/daily --report`), not verified.
+    Stated,
 }
 
 impl DurationSource {
@@ -251,6 +253,7 @@ impl DurationSource {
             DurationSource::Observed => "observed",
             DurationSource::Interviewed => "interviewed",
             DurationSource::Telematics => "telematics",
+            DurationSource::Stated => "stated, not verified",
         }
     }
 }
@@ -298,6 +301,7 @@ impl UncertaintySettings {
             DurationSource::Observed => self.time_rel_observed,
             DurationSource::Interviewed => self.time_rel_interviewed,
             DurationSource::Telematics => self.time_rel_telematics,
+            DurationSource::Stated => self.time_rel_interviewed,
         }
     }
 }
@@ -363,6 +367,83 @@ pub struct AssessmentFile {
     pub operations: Vec<OperationSpec>,
     pub uncertainty: UncertaintySettings,
     pub representative: Representative,
+}
+
+impl OperationSpec {
+    /// A logged operation given on the command line.
+    pub fn log(name: &str, path: &Path, csv: CsvOptions, duration_s: f64) -> OperationSpec {
+        Self::quick(
+            name,
+            duration_s,
+            OperationInput::Log {
+                path: path.to_path_buf(),
+                given: path.display().to_string(),
+                csv,
+            },
+        )
+    }
+
+    /// Typed-in a_w per axis given on the command line.
+    pub fn declared(
+        name: &str,
+        aw: [Option<f64>; 3],
+        duration_s: f64,
+        u_rel: f64,
+    ) -> OperationSpec {
+        Self::quick(
+            name,
+            duration_s,
+            OperationInput::Declared {
+                aw,
+                source: "typed in on the command line".into(),
+                u_rel,
+            },
+        )
+    }
+
+    fn quick(name: &str, duration_s: f64, input: OperationInput) -> OperationSpec {
+        OperationSpec {
+            name: name.to_string(),
+            machine: None,
+            duration_s,
+            duration_source: DurationSource::Stated,
+            notes: None,
+            input,
+            sampling_rel: None,
+            position_rel: None,
+            time_rel: None,
+            at: "command line".into(),
+        }
+    }
+}
+
+impl AssessmentFile {
+    /// A quick assessment without a file (`wbv analyze/daily --report`): the
+    /// metadata say "not stated", the durations are `stated`, defaults apply.
+    pub fn quick(operations: Vec<OperationSpec>, origin: &str) -> AssessmentFile {
+        let ns = || "not stated".to_string();
+        AssessmentFile {
+            metadata: Metadata {
+                site: ns(),
+                client: ns(),
+                assessor: ns(),
+                date: ns(),
+                reference: None,
+                notes: vec![format!("Quick report from `{origin}`: no assessment file, so the workplace, worker and instrument details are not stated.")],
+                worker: Worker {
+                    name: None,
+                    id: Some(ns()),
+                    mass_kg: None,
+                },
+                machines: Vec::new(),
+                instrument: None,
+                file: origin.to_string(),
+            },
+            operations,
+            uncertainty: UncertaintySettings::default(),
+            representative: Representative::default(),
+        }
+    }
 }
 
 // ------------------------------------------------------------------ parsing

@@ -198,6 +198,25 @@ pub struct Assessment {
     pub representative_criterion: String,
 }
 
+/// An operation from typed-in a_w per axis (x, y, z) over `duration_s`:
+/// health factors k (ISO 2631-1 7.2.3) and, with no measured VDV, the
+/// estimate eVDV = 1.4 a_w T^(1/4) over the daily duration (6.3.2 NOTE).
+pub fn declared_operation(name: &str, aw: [Option<f64>; 3], duration_s: f64) -> Operation {
+    let axes = [0, 1, 2].map(|j| {
+        aw[j].map(|a| AxisExposureInput {
+            k: K_HEALTH[j],
+            aw: a,
+            vdv: EVDV_FACTOR * a * duration_s.powf(0.25),
+            measured_s: duration_s,
+        })
+    });
+    Operation {
+        name: name.to_string(),
+        duration_s,
+        axes,
+    }
+}
+
 /// Progress callback: (operation name, samples read so far).
 pub type Progress<'a> = &'a (dyn Fn(&str, u64) + Sync);
 
@@ -248,27 +267,12 @@ pub fn run(f: &AssessmentFile, progress: Option<Progress>) -> Result<Assessment>
                     given.clone(),
                 )
             }
-            OperationInput::Declared { aw, source, .. } => {
-                let t = spec.duration_s;
-                let axes = [0, 1, 2].map(|j| {
-                    aw[j].map(|a| AxisExposureInput {
-                        k: K_HEALTH[j],
-                        aw: a,
-                        vdv: EVDV_FACTOR * a * t.powf(0.25),
-                        measured_s: t,
-                    })
-                });
-                (
-                    Operation {
-                        name: spec.name.clone(),
-                        duration_s: t,
-                        axes,
-                    },
-                    None,
-                    "declared",
-                    source.clone(),
-                )
-            }
+            OperationInput::Declared { aw, source, .. } => (
+                declared_operation(&spec.name, *aw, spec.duration_s),
+                None,
+                "declared",
+                source.clone(),
+            ),
         };
         ops.push(op);
         results.push((analysis, source, detail));

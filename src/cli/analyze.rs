@@ -133,7 +133,8 @@ pub fn parse_axis_map(s: &str, flag: &str) -> anyhow::Result<Vec<(usize, String)
   wbv analyze profiles/logs/tractor-field.csv
   wbv analyze log.csv --rate 1000 --z acc_z --units g --exposure-time 5.5h --format json -o report.json
   wbv analyze seatpad.csv --z -4 --weighting z=wk --spectrum
-  wbv analyze irregular.csv --resample --rate 500 --method fft")]
+  wbv analyze irregular.csv --resample --rate 500 --method fft
+  wbv analyze field.csv --units g --exposure-time 4h --report field-report/   # HTML + PDF")]
 pub struct Args {
     /// CSV log: header row, optional time column (s), axis columns.
     pub input: PathBuf,
@@ -153,6 +154,9 @@ pub struct Args {
     /// Write the report to PATH (atomically) instead of stdout.
     #[arg(short, long, value_name = "PATH")]
     pub output: Option<PathBuf>,
+    /// Also write the assessment report of this log (HTML, PDF, JSON, CSV; as `wbv assess`) into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub report: Option<PathBuf>,
 }
 
 /// Open a log with the reader flags.
@@ -178,6 +182,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut opts = args.eval.options(exposure_s)?;
     opts.spectrum = args.spectrum;
     let a = analyze_path(&args.input, &args.read, &opts)?;
+    if let Some(dir) = &args.report {
+        let name = args.input.display().to_string();
+        let spec = wbv::assess::file::OperationSpec::log(
+            &name,
+            &args.input,
+            args.read.csv_options(),
+            exposure_s,
+        );
+        super::assess::quick_report(dir, vec![spec], &args.eval, "wbv analyze")?;
+    }
     let text = match args.format {
         Format::Table => wbv::report::analysis_table(&a),
         Format::Json => wbv::report::to_json(&a)?,

@@ -58,3 +58,25 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     emit(args.output.as_deref(), &text)
 }
+
+/// `--report DIR` of `wbv analyze` and `wbv daily`: the assessment report of
+/// these operations without a file (metadata "not stated", durations
+/// "stated"). Only the standard health evaluation is reported.
+pub fn quick_report(
+    dir: &std::path::Path,
+    specs: Vec<wbv::assess::file::OperationSpec>,
+    eval: &super::analyze::EvalArgs,
+    origin: &str,
+) -> anyhow::Result<()> {
+    if eval.weighting.is_some()
+        || eval.k.is_some()
+        || eval.tau != 1.0
+        || eval.method != wbv::analysis::Method::Iir
+    {
+        anyhow::bail!("--report uses the standard health evaluation of `wbv assess` (Wd/Wk, k 1.4/1.4/1, IIR, tau 1 s): drop --weighting, --k, --method and --tau, or leave out --report");
+    }
+    let a = wbv::assess::run(&AssessmentFile::quick(specs, origin), None)?;
+    wbv::report::assess_html::write_report(dir, &a)
+        .with_context(|| format!("writing the report into {}", dir.display()))?;
+    Ok(())
+}

@@ -6,6 +6,7 @@ use anyhow::Context;
 use std::fmt::Write;
 use std::path::PathBuf;
 use wbv::analysis::Analysis;
+use wbv::assess::file::OperationSpec;
 use wbv::exposure::{self, CombinationRule, Limits};
 
 /// Arguments of `wbv daily`.
@@ -17,12 +18,20 @@ of a previous `wbv analyze --format json`, and how long that operation lasts in 
 Examples:
   wbv daily ploughing.csv=5h transport.csv=2.5h
   wbv daily field.json=4h road.json=150min --format json -o day.json
-  wbv daily a.csv=3h b.csv=4h --rule dominant-per-operation"
+  wbv daily a.csv=3h b.csv=4h --rule dominant-per-operation
+  wbv daily --aw 0.3,0.2,0.6@4h log.csv=2h          # typed-in a_w x,y,z (HSE calculator use)
+  wbv daily a.csv=3h --aw -,-,0.5@2h --report day/  # HTML + PDF report (see wbv assess)"
 )]
 pub struct Args {
     /// Operations as PATH=DURATION (8h, 2.5h, 150min, seconds).
-    #[arg(required = true, value_name = "OPERATION")]
+    #[arg(required_unless_present = "aw", value_name = "OPERATION")]
     pub operations: Vec<String>,
+    /// Typed-in magnitudes as X,Y,Z@DURATION: a_w per axis in m/s^2 (`-` for an absent axis) and the daily duration; repeatable.
+    #[arg(long, value_name = "X,Y,Z@DURATION", allow_hyphen_values = true)]
+    pub aw: Vec<String>,
+    /// Also write the assessment report (HTML, PDF, JSON, CSV; as `wbv assess`) into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub report: Option<PathBuf>,
     #[command(flatten)]
     pub read: ReadArgs,
     #[command(flatten)]
@@ -64,12 +73,89 @@ fn load_operation(spec: &str, args: &Args) -> anyhow::Result<wbv::exposure::Oper
     Ok(analysis.operation(&path.display().to_string(), duration_s))
 }
 
+/// Parse `X,Y,Z@DURATION` into a_w per axis and seconds.
+fn parse_aw(spec: &str) -> anyhow::Result<([Option<f64>; 3], f64)> {
+    let (vals, dur) = spec
+        .rsplit_once('@')
+        .with_context(|| format!("--aw `{spec}`: expected X,Y,Z@DURATION, e.g. 0.3,0.2,0.6@4h"))?;
+    let parts: Vec<&str> = vals.split(',').map(str::trim).collect();
+    if parts.len() != 3 {
+        anyhow::bail!(
+            "--aw `{spec}`: give a_w for x, y and z (`-` for an absent axis), e.g. 0.3,0.2,0.6@4h"
+        );
+    }
+    let mut aw = [None; 3];
+    for (i, p) in parts.iter().enumerate() {
+        if *p != "-" {
+            let v: f64 = p
+                .parse()
+                .ok()
+                .filter(|v: &f64| v.is_finite() && *v >= 0.0 && *v <= 50.0)
+                .with_context(|| {
+                    format!("--aw `{spec}`: `{p}` is not an a_w in m/s^2 (0 to 50)")
+                })?;
+            aw[i] = Some(v);
+        }
+    }
+    if aw.iter().all(Option::is_none) {
+        anyhow::bail!("--aw `{spec}`: at least one axis needs a value");
+    }
+    let duration_s = exposure::parse_duration(dur).with_context(|| format!("--aw `{spec}`"))?;
+    Ok((aw, duration_s))
+}
+
+/// The assessment report of the day (`--report`), as `wbv assess` without a file.
+fn write_report(dir: &std::path::Path, args: &Args) -> anyhow::Result<()> {
+    if args.rule != CombinationRule::PerAxis {
+        anyhow::bail!("--report combines by the per-axis rule of 2002/44/EC and CVWR 2005: drop --rule, or leave out --report");
+    }
+    let mut specs = Vec::new();
+    for spec in &args.operations {
+        let (path, dur) = spec.rsplit_once('=').with_context(|| {
+            format!("operation `{spec}`: expected PATH=DURATION, e.g. field.csv=4h")
+        })?;
+        if path.to_ascii_lowercase().ends_with(".json") {
+            anyhow::bail!("operation `{spec}`: --report needs the log itself (running r.m.s., spectra, segments), not the JSON of `wbv analyze`");
+        }
+        let duration_s =
+            exposure::parse_duration(dur).with_context(|| format!("operation `{spec}`"))?;
+        let p = std::path::Path::new(path);
+        specs.push(OperationSpec::log(
+            path,
+            p,
+            args.read.csv_options(),
+            duration_s,
+        ));
+    }
+    for (i, spec) in args.aw.iter().enumerate() {
+        let (aw, duration_s) = parse_aw(spec)?;
+        specs.push(OperationSpec::declared(
+            &format!("typed-in {}", i + 1),
+            aw,
+            duration_s,
+            wbv::assess::uncertainty::DEFAULT_DECLARED_REL,
+        ));
+    }
+    super::assess::quick_report(dir, specs, &args.eval, "wbv daily")
+}
+
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let ops = args
+    let mut ops = args
         .operations
         .iter()
         .map(|s| load_operation(s, &args))
         .collect::<anyhow::Result<Vec<_>>>()?;
+    for (i, spec) in args.aw.iter().enumerate() {
+        let (aw, duration_s) = parse_aw(spec)?;
+        ops.push(wbv::assess::declared_operation(
+            &format!("typed-in {}", i + 1),
+            aw,
+            duration_s,
+        ));
+    }
+    if let Some(dir) = &args.report {
+        write_report(dir, &args)?;
+    }
     let day = exposure::daily(&ops, args.rule, Limits::default())?;
     let text = match args.format {
         Format::Json => wbv::report::to_json(&day)?,
