@@ -19,6 +19,8 @@ fn opts(seats: Vec<SeatModel>, masses: Vec<f64>, preload: Preload) -> CompareOpt
         masses,
         preload,
         analysis: AnalysisOptions::default(),
+        baseline: None,
+        curves: false,
     }
 }
 
@@ -301,7 +303,7 @@ fn html_report_renders_in_headless_chromium() {
         "--profile",
         "AG2",
         "--duration",
-        "60",
+        "60s",
         "--masses",
         "70,90",
         "--report",
@@ -340,7 +342,7 @@ fn html_report_renders_in_headless_chromium() {
         "--profile",
         "AG2",
         "--duration",
-        "60",
+        "60s",
         "--masses",
         "70,90",
         "--report",

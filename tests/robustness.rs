@@ -68,7 +68,7 @@ fn resample_across_a_huge_gap_is_an_error_not_an_allocation() {
         }) => {
             assert_eq!(line, 3, "first interval is between lines 2 and 3");
             assert_eq!(column, Some(1));
-            assert!(message.contains("--resample"), "{message}");
+            assert!(message.contains("resampling"), "{message}");
         }
         other => panic!("expected a Parse error, got {other:?}"),
     }
@@ -284,6 +284,8 @@ fn unstable_seat_is_an_integration_error_in_compare() {
         masses: vec![80.0],
         preload: Preload::Tuned,
         analysis: AnalysisOptions::default(),
+        baseline: None,
+        curves: false,
     };
     let mut src = lab_source(LabClass::AG2, 20.0, 500.0, 3).unwrap();
     match compare_source(&mut src, &opts, None) {
@@ -347,7 +349,7 @@ fn cli_unstable_seat_exits_2_and_writes_nothing() {
             "--profile",
             "AG2",
             "--duration",
-            "20",
+            "20s",
             "--seats",
             "stock-foam,bad.toml",
             "--masses",
@@ -428,7 +430,7 @@ fn outputs_are_byte_identical_across_thread_counts_and_runs() {
             "--profile",
             "AG2",
             "--duration",
-            "60",
+            "60s",
             "--format",
             "json",
         ],
@@ -437,7 +439,7 @@ fn outputs_are_byte_identical_across_thread_counts_and_runs() {
             "--terrain",
             "farm-track",
             "--duration",
-            "30",
+            "30s",
             "--seats",
             "stock-foam,qzs",
             "--format",

@@ -899,7 +899,7 @@ impl AssessmentFile {
                             time_column,
                             ignore_time: r.no_time,
                             resample: r.resample,
-                            block_len: None,
+                            ..CsvOptions::default()
                         },
                     })
                 }
