@@ -181,7 +181,8 @@ pub fn parse_axis_map(s: &str, flag: &str) -> anyhow::Result<Vec<(usize, String)
   wbv analyze seatpad.csv --z -4 --weighting z=wk --spectrum
   wbv analyze irregular.csv --resample --rate 500 --method fft
   wbv analyze a.csv b.txt logs/ --rate 500 --format json    (one result per file, in parallel)
-  cat log.txt | wbv analyze - --rate 500")]
+  cat log.txt | wbv analyze - --rate 500
+  wbv analyze field.csv --units g --exposure-time 4h --report field-report/   (HTML + PDF)")]
 pub struct Args {
     /// Text logs (or directories of them, or `-` for stdin): optional header row, optional time column, axis columns.
     #[arg(required = true, num_args = 1..)]
@@ -202,6 +203,9 @@ pub struct Args {
     /// Write the report to PATH (atomically) instead of stdout.
     #[arg(short, long, value_name = "PATH")]
     pub output: Option<PathBuf>,
+    /// Also write the assessment report of this log (HTML, PDF, JSON, CSV; as `wbv assess`) into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub report: Option<PathBuf>,
 }
 
 /// Open a log with the reader flags; `-` reads standard input.
@@ -246,6 +250,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         })
     };
     let single = args.input.len() == 1 && !args.input[0].is_dir();
+    if let Some(dir) = &args.report {
+        if !single || args.input[0].as_os_str() == "-" {
+            anyhow::bail!("--report takes one log file (for several operations use `wbv daily ... --report` or `wbv assess`)");
+        }
+        let input = &args.input[0];
+        let spec = wbv::assess::file::OperationSpec::log(
+            &input.display().to_string(),
+            input,
+            args.read.csv_options()?,
+            exposure_s,
+        );
+        super::assess::quick_report(dir, vec![spec], &args.eval, "wbv analyze")?;
+    }
     if single {
         let a = analyze_path(&args.input[0], &args.read, &opts)?;
         return emit(args.output.as_deref(), &render(&a)?);

@@ -6,15 +6,15 @@
 //! table ([`text`]), CSV ([`csv`]) and HTML ([`html`]) renderers walk the same
 //! columns. A new output format is one new file that does the same.
 
+pub mod assess;
+pub mod assess_charts;
+pub mod assess_html;
+pub mod chart;
 pub mod compare;
 pub mod csv;
 pub mod daily;
 pub mod fleet;
 pub mod html;
-pub mod assess;
-pub mod assess_charts;
-pub mod assess_html;
-pub mod chart;
 pub mod pdf;
 pub mod schema;
 pub mod seat_test;

@@ -531,4 +531,3 @@ pub fn write_report(dir: &Path, st: &SeatTest) -> Result<PathBuf> {
     atomic_write_bytes(&index, html.as_bytes())?;
     Ok(index)
 }
-
