@@ -26,6 +26,13 @@ pub struct ReadOpts {
     pub no_time: bool,
     pub units: Option<String>,
     pub resample: bool,
+    /// `--delimiter`: comma, semicolon, tab, pipe or whitespace.
+    pub delimiter: Option<String>,
+    /// `--time-units`: s, ms, us, ns.
+    pub time_units: Option<String>,
+    pub no_unit_check: bool,
+    /// `--max-accel`: plausibility bound with its unit, e.g. `"50g"`.
+    pub max_accel: Option<String>,
 }
 
 impl ReadOpts {
@@ -48,9 +55,41 @@ impl ReadOpts {
             time_column: col(&self.time)?,
             ignore_time: self.no_time,
             resample: self.resample,
+            delimiter: self
+                .delimiter
+                .as_deref()
+                .map(str::parse)
+                .transpose()
+                .py_err()?,
+            time_units: self
+                .time_units
+                .as_deref()
+                .map(str::parse)
+                .transpose()
+                .py_err()?,
+            no_unit_check: self.no_unit_check,
+            max_accel_m_s2: self.max_accel.as_deref().map(parse_accel).transpose()?,
             block_len: None,
-            ..CsvOptions::default()
         })
+    }
+}
+
+/// `"50g"`, `"490m/s2"`: an acceleration with its unit, in m/s^2.
+fn parse_accel(s: &str) -> PyResult<f64> {
+    let t = s.trim();
+    let split = t
+        .find(|c: char| !(c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+' | '-')))
+        .unwrap_or(t.len());
+    let (num, unit) = t.split_at(split);
+    let v = num
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite() && *v > 0.0);
+    match (v, unit.trim()) {
+        (Some(v), u) if !u.is_empty() => Ok(v * u.parse::<Units>().py_err()?.to_m_s2()),
+        _ => Err(option_error(format!(
+            "max_accel `{s}`: expected a positive number with a unit, e.g. \"50g\""
+        ))),
     }
 }
 

@@ -34,7 +34,13 @@ ANALYZE_CASES = [
         {"running": "exponential", "tau": 0.5},
     ),
     ("tractor-field.csv", ["--z", "-4", "--x", "2"], {"z": "-4", "x": 2}),
-    ("tractor-field.csv", ["--units", "m/s2"], {"units": "m/s2"}),
+    (
+        "tractor-field.csv",
+        ["--units", "m/s2", "--no-unit-check", "--max-accel", "100g"],
+        {"units": "m/s2", "no_unit_check": True, "max_accel": "100g"},
+    ),
+    ("comma_time_xyz.csv", ["--delimiter", "comma", "--time-units", "s"],
+     {"delimiter": "comma", "time_units": "s"}),
 ]
 
 
@@ -148,19 +154,27 @@ def test_terrain_equals_cli_csv(wbv_bin, tmp_path):
 
 
 @pytest.mark.parametrize(
-    "name,flags",
+    "name,flags,opts",
     [
-        ("crash-time-span.csv", []),
-        ("crash-tiny-step.csv", []),
-        ("crash-unit-overflow.csv", []),
-        ("irregular_time.csv", []),
-        ("single_column_mm_comments.csv", []),
+        ("crash-time-span.csv", [], {}),
+        ("crash-tiny-step.csv", [], {}),
+        ("crash-unit-overflow.csv", [], {}),
+        ("irregular_time.csv", [], {}),
+        ("single_column_mm_comments.csv", [], {}),
+        ("tractor-field.csv", ["--units", "m/s2"], {"units": "m/s2"}),
     ],
 )
-def test_errors_carry_the_cli_message(wbv_bin, name, flags):
-    path = CORPUS / name
+def test_errors_carry_the_cli_message(wbv_bin, name, flags, opts):
+    path = _path(name)
     code, _, err = run_cli(wbv_bin, "analyze", path, *flags)
     assert code == 2
     with pytest.raises(wbv.WbvError) as e:
-        wbv.analyze(str(path))
-    assert f"wbv: {e.value}" == err.strip()
+        wbv.analyze(str(path), **opts)
+    cli_msg = err.strip().removeprefix("wbv: ")
+    if not e.value.fixes:
+        assert str(e.value) == cli_msg
+    else:
+        # the same error; its fixes spelt as keyword options instead of flags
+        head = str(e.value)[: str(e.value).rindex(" (")]
+        assert cli_msg.startswith(head), (str(e.value), cli_msg)
+        assert "--" not in str(e.value) and all(f in str(e.value) for f in e.value.fixes)

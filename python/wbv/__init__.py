@@ -9,8 +9,9 @@ series (``running_rms_1s``, the arrays of :func:`terrain` and
 released while the library computes, so threads run analyses in parallel.
 
 Errors in inputs or options raise :class:`WbvError` (a ``ValueError``) with the
-CLI's message (``file:line:column: problem``) and the attributes ``kind``,
-``path``, ``line`` and ``column``.
+CLI's message (``file:line:column: problem``, its fixes spelt as keyword
+options, e.g. ``fs=HZ`` for ``--rate HZ``) and the attributes ``kind``,
+``path``, ``line``, ``column`` and ``fixes``.
 
 Example::
 
@@ -56,6 +57,7 @@ __version__ = _wbv.version()
 # Errors raised before the library is called have no place in a file.
 for _attr in ("kind", "path", "line", "column"):
     setattr(WbvError, _attr, None)
+WbvError.fixes = []
 
 _AXES = ("x", "y", "z")
 
@@ -150,7 +152,10 @@ def analyze(data: Any, fs: Optional[float] = None, **options: Any) -> dict:
     Options (the CLI's flags, ``-`` as ``_``): reader (path input only):
     ``x``, ``y``, ``z``, ``time`` (header name or 1-based index; a leading
     ``-`` flips the sign), ``no_time``, ``units`` (``"m/s2"``, ``"g"``,
-    ``"mm/s2"``), ``resample``; evaluation: ``weighting`` (``{"z": "wk"}`` or
+    ``"mm/s2"``), ``resample``, ``delimiter`` (``"comma"``, ``"semicolon"``,
+    ``"tab"``, ``"pipe"``, ``"whitespace"``), ``time_units`` (``"s"``,
+    ``"ms"``, ``"us"``, ``"ns"``), ``no_unit_check``, ``max_accel``
+    (``"50g"``); evaluation: ``weighting`` (``{"z": "wk"}`` or
     ``"z=wk,x=wd"``), ``k`` (``{"x": 1.0}``), ``method`` (``"iir"``,
     ``"fft"``), ``tau`` (s), ``running`` (``"linear"``, ``"exponential"``),
     ``exposure_time`` (``"8h"``, ``"150min"`` or a ``timedelta``),

@@ -12,6 +12,7 @@ class WbvError(ValueError):
     path: Optional[str]
     line: Optional[int]
     column: Optional[int]
+    fixes: List[str]
 
 def analyze_arrays(
     x: Optional[Array], y: Optional[Array], z: Optional[Array], fs: float, /, **options: Any
