@@ -35,7 +35,9 @@
 #![allow(clippy::needless_range_loop)] // per-axis loops index parallel [_; 3] arrays
 
 pub mod analysis;
+pub mod assess;
 pub mod compare;
+pub mod duration;
 pub mod error;
 pub mod exposure;
 pub mod fleet;
@@ -44,6 +46,7 @@ pub mod metrics;
 pub mod output;
 pub mod report;
 pub mod seat;
+pub mod seat_test;
 pub mod signal;
 pub mod sim;
 pub mod spectral;

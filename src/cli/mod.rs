@@ -2,6 +2,7 @@
 //! every subcommand builds library objects and renders library results.
 
 pub mod analyze;
+pub mod assess;
 pub mod common;
 pub mod compare;
 pub mod daily;
@@ -9,6 +10,7 @@ pub mod demo;
 pub mod fleet;
 pub mod fleet_batch;
 pub mod profile;
+pub mod seat_test;
 pub mod terrain;
 pub mod transmissibility;
 
@@ -28,6 +30,8 @@ pub struct Cli {
 pub enum Command {
     /// ISO 2631-1 evaluation of an acceleration log (a_w, VDV, MTVV, A(8)).
     Analyze(analyze::Args),
+    /// Occupational exposure assessment of a worker's day from an assessment file (report, uncertainty).
+    Assess(assess::Args),
     /// Combine several operations of one working day into daily A(8) and VDV.
     Daily(daily::Args),
     /// Seat transmissibility sweep (paper Table A1 frequencies by default).
@@ -38,6 +42,8 @@ pub enum Command {
     Profile(profile::Args),
     /// Retrofit comparison: every seat option x operator mass on one floor input.
     Compare(compare::Args),
+    /// Seat test from a measured floor + seat-pad pair: SEAT, transmissibility, model fit (ISO 10326-1).
+    SeatTest(seat_test::Args),
     /// Fleet assessment: operators x machines x seat options over a shift.
     Fleet(fleet::Args),
     /// The built-in realistic case: tractor shift, three seats, five operators; writes ./wbv-demo/.
@@ -48,11 +54,13 @@ pub enum Command {
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Analyze(a) => analyze::run(a),
+        Command::Assess(a) => assess::run(a),
         Command::Daily(a) => daily::run(a),
         Command::Transmissibility(a) => transmissibility::run(a),
         Command::Terrain(a) => terrain::run(a),
         Command::Profile(a) => profile::run(a),
         Command::Compare(a) => compare::run(a),
+        Command::SeatTest(a) => seat_test::run(a),
         Command::Fleet(a) => fleet::run(a),
         Command::Demo(a) => demo::run(a),
     }
