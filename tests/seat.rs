@@ -617,7 +617,11 @@ fn toml_validation_names_file_and_field() {
         &p,
     )
     .unwrap();
-    assert_eq!(SeatModel::from_toml_file(&p).unwrap(), preset("qzs"));
+    // ... but remembers its file, so a copy is told apart from the preset.
+    let mut m = SeatModel::from_toml_file(&p).unwrap();
+    assert_eq!(m.source.as_deref(), Some(p.as_path()));
+    m.source = None;
+    assert_eq!(m, preset("qzs"));
 }
 
 // --------------------------------------------------------------- CLI
@@ -720,5 +724,10 @@ fn cli_csv_and_table() {
     assert!(lines[0].starts_with("seat,mass_kg,amplitude_m"));
     let o = wbv(&["transmissibility", "--seat", "universal", "--freqs", "1,3"]);
     let s = String::from_utf8(o.stdout).unwrap();
-    assert!(s.contains("cut-off") && s.contains("freq_hz"), "{s}");
+    // table: header with a units row; a friction-locked seat has no false resonance
+    assert!(
+        s.contains("cut-off") && s.contains("freq") && s.contains("Hz"),
+        "{s}"
+    );
+    assert!(s.contains("no resonance: stuck (tr = 1)"), "{s}");
 }
