@@ -749,7 +749,22 @@ pub fn analyze_log(
     opts: &AnalysisOptions,
 ) -> Result<Analysis> {
     let mut src = crate::signal::CsvSource::open(path, csv)?;
-    let mut a = analyze_source(&mut src, opts, None)?;
+    analyze_csv(&mut src, opts, None)
+}
+
+/// The evaluation of an opened log exactly as `wbv analyze` reports it:
+/// [`analyze_source_threaded`] plus the reader's notes and the source column
+/// and sign of every axis (`input.notes`, `input.columns`). The one path for
+/// the CLI, [`analyze_log`] and the Python bindings.
+///
+/// # Errors
+/// As [`analyze_source`].
+pub fn analyze_csv(
+    src: &mut crate::signal::CsvSource,
+    opts: &AnalysisOptions,
+    progress: Option<&dyn Fn(u64)>,
+) -> Result<Analysis> {
+    let mut a = analyze_source_threaded(src, opts, progress)?;
     a.input.notes.extend(src.reading_notes());
     a.input.columns = src.columns();
     Ok(a)

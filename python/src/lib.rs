@@ -19,7 +19,7 @@ use pyo3::types::PyDict;
 use serde::Deserialize;
 use source::ViewSource;
 use std::path::{Path, PathBuf};
-use wbv::analysis::{analyze_source, analyze_source_threaded, Analysis};
+use wbv::analysis::{analyze_source, Analysis};
 use wbv::compare::{compare_source, CompareOptions, DEFAULT_MASSES_KG};
 use wbv::exposure::{CombinationRule, Limits};
 use wbv::fleet::SyntheticFloor;
@@ -52,9 +52,7 @@ fn analyze_log(
 ) -> PyResult<Analysis> {
     let csv = read.csv_options()?;
     let mut src = CsvSource::open(path, &csv).py_err()?;
-    let mut a = analyze_source_threaded(&mut src, opts, None).py_err()?;
-    a.input.notes.extend(src.reading_notes());
-    Ok(a)
+    wbv::analysis::analyze_csv(&mut src, opts, None).py_err()
 }
 
 /// ISO 2631-1 evaluation of in-memory axes (each a 1-D float64 array or None).

@@ -4,7 +4,7 @@ use super::common::cli_error;
 use super::common::{emit, progress_bar, with_progress, Format};
 use anyhow::Context;
 use std::path::PathBuf;
-use wbv::analysis::{analyze_source_threaded, AnalysisOptions, Method};
+use wbv::analysis::{AnalysisOptions, Method};
 use wbv::metrics::RunningMethod;
 use wbv::signal::{ColumnSpec, CsvOptions, CsvSource, Delimiter, TimeUnit, Units};
 use wbv::weighting::Weighting;
@@ -231,11 +231,8 @@ pub fn analyze_path(
 ) -> anyhow::Result<wbv::analysis::Analysis> {
     let mut src = open_log(path, read)?;
     let pb = progress_bar(None, &path.display().to_string());
-    let mut a = with_progress(&pb, |cb| analyze_source_threaded(&mut src, opts, Some(cb)))
-        .map_err(cli_error)?;
-    a.input.notes.extend(src.reading_notes());
-    a.input.columns = src.columns();
-    Ok(a)
+    with_progress(&pb, |cb| wbv::analysis::analyze_csv(&mut src, opts, Some(cb)))
+        .map_err(cli_error)
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
