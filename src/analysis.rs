@@ -13,6 +13,9 @@ use crate::error::{Error, Result};
 use crate::exposure::{
     self, AxisExposureInput, CombinationRule, Exposure, Limits, Operation, K_COMFORT, K_HEALTH,
 };
+use crate::metrics::comfort::{Comfort, Point};
+use crate::metrics::iso2631_5::{self, AnnexC, ShockAccumulator, ShockDose, SpinePlan};
+use crate::metrics::msdv::{Msdv, MsdvAccumulator};
 use crate::metrics::spectrum::{BandSpectrum, SpectrumAccumulator};
 use crate::metrics::{
     AxisAccumulator, AxisMetrics, RunningMethod, CREST_FACTOR_LIMIT, DEFAULT_TAU_S,
@@ -64,6 +67,14 @@ pub struct AnalysisOptions {
     pub history: bool,
     /// Action/limit values.
     pub limits: Limits,
+    /// ISO 2631-5:2018 on z (Clause 5 dose, Annex C for the day) with this
+    /// Annex C scenario (`None`: not computed).
+    pub shocks: Option<AnnexC>,
+    /// Motion sickness dose value MSDV_z (ISO 2631-1 Annex D).
+    pub msdv: bool,
+    /// Comfort (ISO 2631-1 8.2) with the axes measured at this point; the
+    /// weightings must be the point's ([`Point::weightings`]).
+    pub comfort: Option<Point>,
 }
 
 impl Default for AnalysisOptions {
@@ -78,6 +89,9 @@ impl Default for AnalysisOptions {
             spectrum: false,
             history: false,
             limits: Limits::default(),
+            shocks: None,
+            msdv: false,
+            comfort: None,
         }
     }
 }
@@ -237,6 +251,12 @@ pub struct AxisResult {
     /// Largest deviation of the digital weighting from the analog Annex A
     /// response over the 1/3-octave bands up to 80 Hz (or Nyquist), dB.
     pub weighting_max_deviation_db: f64,
+    /// ISO 2631-5:2018 Clause 5 dose (z only, with `shocks`).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub iso2631_5: Option<ShockDose>,
+    /// MSDV_z, ISO 2631-1 Annex D (z only, with `msdv`).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub msdv: Option<Msdv>,
 }
 
 /// Vector sums a_v (ISO 2631-1 eq. (10)).
@@ -264,6 +284,9 @@ pub struct Analysis {
     /// `"linear"` or `"exponential"`.
     pub running_rms: RunningMethod,
     pub tau_s: f64,
+    /// Comfort, ISO 2631-1 8.2 (with `comfort`).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub comfort: Option<Comfort>,
 }
 
 impl Analysis {
@@ -300,6 +323,10 @@ struct Chain {
     /// Largest deviation of the digital weighting from Annex A up to 80 Hz
     /// (or 0.45 fs), dB; 0 for the FFT path, which applies the analog response.
     deviation_db: f64,
+    /// ISO 2631-5 (z with `shocks`): streams the unweighted samples.
+    shock: Option<ShockAccumulator>,
+    /// MSDV_z (z with `msdv`).
+    msdv: Option<MsdvAccumulator>,
 }
 
 /// Duration over which the start value of the weighting filters is
@@ -319,8 +346,32 @@ impl Chain {
         self.scratch.extend_from_slice(raw);
         filter.process_block(&mut self.scratch);
         self.acc.push(raw, &self.scratch);
+        self.push_extras(raw);
+    }
+
+    /// The accumulators that weight the raw samples themselves.
+    fn push_extras(&mut self, raw: &[f64]) {
         if let Some(s) = self.spectrum.as_mut() {
             s.push(raw);
+        }
+        if let Some(s) = self.shock.as_mut() {
+            s.push(raw);
+        }
+        if let Some(m) = self.msdv.as_mut() {
+            m.push(raw);
+        }
+    }
+
+    /// Start every filter in the steady state of `mean`.
+    fn prime(&mut self, mean: f64) {
+        if let Some(f) = self.filter.as_mut() {
+            f.prime(mean);
+        }
+        if let Some(s) = self.shock.as_mut() {
+            s.prime(mean);
+        }
+        if let Some(m) = self.msdv.as_mut() {
+            m.prime(mean);
         }
     }
 
@@ -334,9 +385,7 @@ impl Chain {
             return;
         }
         let mean = self.pending.iter().sum::<f64>() / self.pending.len() as f64;
-        if let Some(f) = self.filter.as_mut() {
-            f.prime(mean);
-        }
+        self.prime(mean);
         let pending = std::mem::take(&mut self.pending);
         self.run(&pending);
     }
@@ -410,6 +459,40 @@ impl AnalysisSink {
                 message: "must be positive and at most 24 h".into(),
             });
         }
+        if let Some(c) = &opts.shocks {
+            c.validate()?;
+        }
+        if let Some(p) = opts.comfort {
+            let w = p.weightings();
+            for i in 0..3 {
+                if present[i] && opts.weightings[i] != w[i] {
+                    return Err(Error::Argument {
+                        what: "comfort point".into(),
+                        value: p.name().into(),
+                        message: format!(
+                            "ISO 2631-1 8.2.2.2 weights the {} with {}, {}, {} (x, y, z); the analysis uses {} on {}",
+                            p.name(),
+                            w[0],
+                            w[1],
+                            w[2],
+                            opts.weightings[i],
+                            Axis::ALL[i]
+                        ),
+                    });
+                }
+            }
+        }
+        let z = Axis::Z.index();
+        // ISO 2631-5 and MSDV on z: designed once here, streamed by the chain
+        let shock = match (&opts.shocks, present[z]) {
+            (Some(_), true) => Some(SpinePlan::design(fs)?.accumulator()),
+            _ => None,
+        };
+        let msdv = match (opts.msdv, present[z]) {
+            (true, true) => Some(MsdvAccumulator::new(fs)?),
+            _ => None,
+        };
+        let (mut shock, mut msdv) = (shock, msdv);
         let mut chains: [Option<Chain>; 3] = Default::default();
         for i in 0..3 {
             if !present[i] {
@@ -444,6 +527,8 @@ impl AnalysisSink {
                 pending: Vec::new(),
                 prime_len: ((PRIME_SECONDS * fs).round() as usize).max(1),
                 deviation_db,
+                shock: if i == z { shock.take() } else { None },
+                msdv: if i == z { msdv.take() } else { None },
             });
         }
         if chains.iter().all(|c| c.is_none()) {
@@ -476,9 +561,19 @@ impl AnalysisSink {
     fn push_weighted(&mut self, axis: usize, raw: &[f64], weighted: &[f64]) {
         if let Some(chain) = self.chains[axis].as_mut() {
             chain.acc.push(raw, weighted);
-            if let Some(s) = chain.spectrum.as_mut() {
-                s.push(raw);
+            if !chain.primed {
+                // the IIR-only accumulators start like the streaming path
+                chain.primed = true;
+                let n = chain.prime_len.min(raw.len()).max(1);
+                let mean = raw.iter().take(n).sum::<f64>() / n as f64;
+                if let Some(s) = chain.shock.as_mut() {
+                    s.prime(mean);
+                }
+                if let Some(m) = chain.msdv.as_mut() {
+                    m.prime(mean);
+                }
             }
+            chain.push_extras(raw);
         }
     }
 
@@ -524,6 +619,8 @@ impl AnalysisSink {
                     spectrum,
                     metrics,
                     weighting_max_deviation_db: chain.deviation_db,
+                    iso2631_5: chain.shock.as_ref().map(|s| s.finish()),
+                    msdv: chain.msdv.as_ref().map(|m| m.finish(opts.exposure_s)),
                 },
             );
         }
@@ -561,7 +658,19 @@ impl Analysis {
             })
             .map(|i| Axis::ALL[i]);
         let op = operation_from_axes(&axes, &input.path, opts.exposure_s);
-        let exposure = exposure::assess(&[op], CombinationRule::PerAxis, opts.limits)?;
+        let mut exposure = exposure::assess(&[op], CombinationRule::PerAxis, opts.limits)?;
+        if let (Some(c), Some(d)) = (
+            &opts.shocks,
+            axes.get(&Axis::Z).and_then(|r| r.iso2631_5.as_ref()),
+        ) {
+            // Formula (4): the record stands for the daily exposure time
+            let dzd = iso2631_5::daily_dose(d.dz, opts.exposure_s, d.duration_s);
+            exposure.iso2631_5 = Some(c.assess(dzd, d.applicable)?);
+        }
+        let comfort = opts.comfort.map(|p| {
+            let aw = Axis::ALL.map(|a| axes.get(&a).map(|r| r.metrics.aw));
+            Comfort::from_points(&[(p, aw)])
+        });
         Ok(Analysis {
             input,
             axes,
@@ -574,6 +683,7 @@ impl Analysis {
             method: opts.method,
             running_rms: opts.running,
             tau_s: opts.tau_s,
+            comfort,
         })
     }
 }

@@ -245,6 +245,9 @@ pub struct Exposure {
     pub limits: Limits,
     /// How operations and axes were combined.
     pub combination_rule: String,
+    /// ISO 2631-5:2018 daily dose and Annex C (set by the analysis with `shocks`).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub iso2631_5: Option<crate::metrics::iso2631_5::ShockExposure>,
 }
 
 /// Hours to reach a threshold, by A(8) and by VDV (null if never).
@@ -511,6 +514,7 @@ pub fn assess(ops: &[Operation], rule: CombinationRule, limits: Limits) -> crate
         hgcz_b2: HealthZone::classify(vdvv, limits.hgcz_b2),
         limits,
         combination_rule: rule.describe().to_string(),
+        iso2631_5: None,
     })
 }
 

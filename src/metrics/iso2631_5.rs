@@ -162,14 +162,16 @@ fn spine_sections() -> [AnalogSection; 6] {
 
 /// The Clause 4 regime of an exposure.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
 pub enum Regime {
     /// Peaks above 1 g (the occupant can lose contact): Clause 5 applies.
+    #[serde(rename = "clause-5")]
     Clause5,
     /// Peaks at or below 1 g, occupant stays seated: the standard points to
     /// its Annex A model (not implemented); the Clause 5 dose is indicative.
+    #[serde(rename = "annex-a")]
     AnnexA,
     /// Peaks above 137.3 m/s^2, outside the scope (Clause 1).
+    #[serde(rename = "beyond-scope")]
     BeyondScope,
 }
 
@@ -182,6 +184,15 @@ impl Regime {
             Regime::Clause5
         } else {
             Regime::AnnexA
+        }
+    }
+
+    /// The JSON/CSV key (`"clause-5"`, `"annex-a"`, `"beyond-scope"`).
+    pub fn key(self) -> &'static str {
+        match self {
+            Regime::Clause5 => "clause-5",
+            Regime::AnnexA => "annex-a",
+            Regime::BeyondScope => "beyond-scope",
         }
     }
 
@@ -446,6 +457,16 @@ pub enum Sex {
     Female,
 }
 
+impl Sex {
+    /// `"male"` or `"female"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Sex::Male => "male",
+            Sex::Female => "female",
+        }
+    }
+}
+
 impl std::str::FromStr for Sex {
     type Err = Error;
     fn from_str(s: &str) -> Result<Sex> {
@@ -698,6 +719,9 @@ mod tests {
         assert_eq!(Regime::of_peak(137.3), Regime::Clause5);
         assert_eq!(Regime::of_peak(137.4), Regime::BeyondScope);
         assert!(!Regime::AnnexA.applicable());
+        for r in [Regime::Clause5, Regime::AnnexA, Regime::BeyondScope] {
+            assert_eq!(serde_json::to_value(r).unwrap(), r.key());
+        }
     }
 
     #[test]

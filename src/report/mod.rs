@@ -124,6 +124,7 @@ pub fn analysis_table(a: &Analysis) -> String {
         axis_or_dash(a.dominant_axis)
     );
     exposure_table(&a.exposure, &mut s);
+    shocks::analysis_extras_table(a, &mut s);
     for (axis, adv) in a.advisories() {
         let _ = writeln!(s, "  advisory: {axis}: {adv}");
     }
@@ -156,8 +157,9 @@ pub fn analysis_table(a: &Analysis) -> String {
 
 /// `wbv analyze --format csv`: one row per axis, then one `daily` row.
 pub fn analysis_csv(a: &Analysis) -> String {
-    let mut s = String::from(
-        "input,axis,weighting,k,aw,vdv,mtvv,crest_factor,peak,unweighted_rms,evdv,mtvv_ratio,vdv_ratio,a8,vdv_exposure,status\n",
+    let mut s = format!(
+        "input,axis,weighting,k,aw,vdv,mtvv,crest_factor,peak,unweighted_rms,evdv,mtvv_ratio,vdv_ratio,a8,vdv_exposure,status{}\n",
+        shocks::csv_header(a)
     );
     let path = csv_field(&a.input.path);
     for (axis, r) in &a.axes {
@@ -165,7 +167,7 @@ pub fn analysis_csv(a: &Analysis) -> String {
         let idx = axis.index();
         let _ = writeln!(
             s,
-            "{path},{axis},{},{},{},{},{},{},{},{},{},{},{},{},{},",
+            "{path},{axis},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             r.weighting,
             r.k,
             m.aw,
@@ -179,22 +181,25 @@ pub fn analysis_csv(a: &Analysis) -> String {
             m.vdv_ratio,
             a.exposure.a8_per_axis[idx].unwrap_or(f64::NAN),
             a.exposure.vdv_per_axis[idx].unwrap_or(f64::NAN),
+            shocks::csv_cells(a, Some(*axis)),
         );
     }
     let e = &a.exposure;
     let _ = writeln!(
         s,
-        "{path},daily:{}/{},,,,,,,,,,,,{},{},{}",
+        "{path},daily:{}/{},,,,,,,,,,,,{},{},{}{}",
         axis_or_dash(e.a8_axis),
         axis_or_dash(e.vdv_axis),
         e.a8,
         e.vdv,
-        e.status.key()
+        e.status.key(),
+        shocks::csv_cells(a, None)
     );
     s
 }
 
 pub mod html;
+pub mod shocks;
 
 use crate::compare::Comparison;
 
