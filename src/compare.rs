@@ -19,6 +19,7 @@
 use crate::analysis::{Analysis, AnalysisOptions, AnalysisSink, Axis, AxisResult, InputInfo};
 use crate::error::{Error, Result};
 use crate::exposure::{Status, TimeTo};
+use crate::metrics::iso2631_5::{AnnexC, ShockDose, ShockExposure, R_RULE_OUT};
 use crate::seat::{Preload, SeatModel};
 use crate::signal::{Block, Source};
 use crate::sim::SeatSim;
@@ -219,9 +220,100 @@ pub struct SeatResult {
     pub change_vs_stock: Option<Change>,
     /// True when x or y sets the daily A(8): a vertical cushion cannot lower it.
     pub horizontal_dominates: bool,
+    /// ISO 2631-5:2018 of the seat top (always computed): Clause 5 dose,
+    /// daily dose and Annex C, with `applicable`.
+    pub iso2631_5: SeatShock,
     /// The full seat-top analysis (exposure details).
     pub analysis: Analysis,
     pub notes: Vec<Note>,
+}
+
+/// ISO 2631-5:2018 of one seat option at one mass.
+#[derive(Debug, Clone, Serialize)]
+pub struct SeatShock {
+    /// Clause 5 dose over the record (`dz`, `peaks`, `peak_max`,
+    /// `seat_peak`, `applicable`, `regime`, `note`, `duration_s`).
+    #[serde(flatten)]
+    pub dose: ShockDose,
+    /// Daily dose D_zd for the exposure time (Formula (4)), m/s^2.
+    pub dzd: f64,
+    /// Daily compressive stress S_d (Annex C, C.1), MPa.
+    pub sd_mpa: f64,
+    /// R factor (C.3) for the scenario of [`Comparison::shocks`].
+    pub r_factor: f64,
+    /// Probability of an adverse health effect (C.5), 0-1.
+    pub probability: f64,
+    /// `r_factor >= R_RULE_OUT`: the shocks rule this option out at this mass.
+    pub ruled_out: bool,
+}
+
+impl SeatShock {
+    fn new(dose: &ShockDose, e: &ShockExposure) -> SeatShock {
+        SeatShock {
+            dose: dose.clone(),
+            dzd: e.dzd,
+            sd_mpa: e.sd_mpa,
+            r_factor: e.r_factor,
+            probability: e.probability,
+            ruled_out: e.r_factor >= R_RULE_OUT,
+        }
+    }
+}
+
+/// Which options the shocks rule out, and by which criterion.
+#[derive(Debug, Clone, Serialize)]
+pub struct ShockVerdict {
+    /// The criterion in words, with its source.
+    pub criterion: String,
+    /// R factor at or above which an option is ruled out.
+    pub r_threshold: f64,
+    /// The Annex C scenario of every R factor.
+    pub scenario: AnnexC,
+    /// Options ruled out at one or more masses.
+    pub ruled_out: Vec<RuledOut>,
+}
+
+/// One option the shocks rule out.
+#[derive(Debug, Clone, Serialize)]
+pub struct RuledOut {
+    pub seat: String,
+    /// Masses at which R >= the threshold, kg.
+    pub masses_kg: Vec<f64>,
+    /// False when Clause 5 does not strictly apply at one of those masses
+    /// (the verdict is then indicative).
+    pub applicable: bool,
+}
+
+impl ShockVerdict {
+    /// Verdict over seat results computed with `scenario`.
+    pub fn of_results(results: &[SeatResult], scenario: AnnexC) -> ShockVerdict {
+        let mut ruled_out: Vec<RuledOut> = Vec::new();
+        for r in results.iter().filter(|r| r.iso2631_5.ruled_out) {
+            match ruled_out.iter_mut().find(|x| x.seat == r.seat) {
+                Some(x) => {
+                    x.masses_kg.push(r.mass_kg);
+                    x.applicable &= r.iso2631_5.dose.applicable;
+                }
+                None => ruled_out.push(RuledOut {
+                    seat: r.seat.clone(),
+                    masses_kg: vec![r.mass_kg],
+                    applicable: r.iso2631_5.dose.applicable,
+                }),
+            }
+        }
+        ShockVerdict {
+            criterion: format!(
+                "R >= {R_RULE_OUT} (ISO 2631-5:2004 Annex C: high probability of an adverse health effect; ISO 2631-5:2018 Annex C R factor for {}, from age {} over {} years at {} days/year)",
+                scenario.sex.name(),
+                scenario.start_age,
+                scenario.years,
+                scenario.days_per_year
+            ),
+            r_threshold: R_RULE_OUT,
+            scenario,
+            ruled_out,
+        }
+    }
 }
 
 /// Result of a comparison. Renderers only read this.
@@ -233,6 +325,8 @@ pub struct Comparison {
     pub seats: Vec<String>,
     pub masses_kg: Vec<f64>,
     pub preload: Preload,
+    /// ISO 2631-5: which options the shocks rule out.
+    pub shocks: ShockVerdict,
     pub notes: Vec<Note>,
 }
 
@@ -318,6 +412,9 @@ pub fn compare_source(
         return Err(Error::input("no seat options to compare"));
     }
     validate_masses(&opts.masses)?;
+    // ISO 2631-5 is always evaluated on the seat top
+    let mut seat_opts = opts.analysis.clone();
+    let scenario = *seat_opts.shocks.get_or_insert_with(AnnexC::default);
     let mut floor_sink = AnalysisSink::new(fs, present, &opts.analysis)?;
     let mut jobs = Vec::new();
     for (si, seat) in opts.seats.iter().enumerate() {
@@ -329,7 +426,7 @@ pub fn compare_source(
                 dc: DcBlock::new(fs, DC_BLOCK_HZ),
                 input: Vec::new(),
                 block: Block::new([false, false, true]),
-                sink: AnalysisSink::new(fs, [false, false, true], &opts.analysis)?,
+                sink: AnalysisSink::new(fs, [false, false, true], &seat_opts)?,
             });
         }
     }
@@ -367,8 +464,12 @@ pub fn compare_source(
             .ok_or_else(|| Error::input("seat-top z missing"))?;
         let seat_z = z.metrics.clone();
         axes.insert(Axis::Z, z);
-        let analysis = Analysis::from_axes(z_only.input.clone(), axes.clone(), &opts.analysis)?;
+        let analysis = Analysis::from_axes(z_only.input.clone(), axes.clone(), &seat_opts)?;
         let e = &analysis.exposure;
+        let iso2631_5 = match (&axes[&Axis::Z].iso2631_5, &e.iso2631_5) {
+            (Some(d), Some(x)) => SeatShock::new(d, x),
+            _ => return Err(Error::input("seat-top ISO 2631-5 result missing")),
+        };
         let (seat_factor, vdv_ratio) = match &floor_z {
             Some(f) if f.aw > 0.0 && f.vdv > 0.0 => (seat_z.aw / f.aw, seat_z.vdv / f.vdv),
             _ => (f64::NAN, f64::NAN),
@@ -405,6 +506,7 @@ pub fn compare_source(
             change_vs_stock: None,
             horizontal_dominates,
             axes,
+            iso2631_5,
             analysis,
             notes,
         });
@@ -449,6 +551,7 @@ pub fn compare_source(
     }
     Ok(Comparison {
         floor,
+        shocks: ShockVerdict::of_results(&results, scenario),
         results,
         seats: opts.seats.iter().map(|s| s.name().to_string()).collect(),
         masses_kg: opts.masses.clone(),

@@ -13,6 +13,7 @@ use crate::analysis::{AnalysisOptions, Axis};
 use crate::compare::{compare_source, validate_masses, CompareOptions, Comparison, STOCK_SEAT};
 use crate::error::{Error, Result};
 use crate::exposure::{self, CombinationRule, Daily, Limits, Status};
+use crate::metrics::iso2631_5::{combine_daily, Condition, ShockExposure, R_RULE_OUT};
 use crate::seat::{Preload, SeatModel};
 use crate::signal::{CsvOptions, CsvSource, Source};
 use crate::terrain::lab::{lab_source, LabClass};
@@ -416,6 +417,11 @@ pub struct OptionDay {
     /// Change of A(8) against the stock seat, % (null for the stock seat or when absent).
     pub a8_change_pct: Option<f64>,
     pub endstop_impacts: u64,
+    /// ISO 2631-5:2018 for the shift: the tasks' doses combined by Formula
+    /// (5), then Annex C; `applicable` only when every task's is.
+    pub iso2631_5: ShockExposure,
+    /// R factor at or above [`R_RULE_OUT`]: the shocks rule this option out.
+    pub ruled_out_by_shocks: bool,
     pub daily: Daily,
 }
 
@@ -441,6 +447,11 @@ pub struct OptionSummary {
     pub mean_vdv: f64,
     /// Mean A(8) change against the stock seat, % (null without a stock option).
     pub mean_a8_change_pct: Option<f64>,
+    /// Mean daily ISO 2631-5 dose D_zd, m/s^2, and the largest.
+    pub mean_dzd: f64,
+    pub max_dzd: f64,
+    /// Shifts the shocks rule out (R >= [`R_RULE_OUT`]).
+    pub ruled_out_by_shocks: usize,
     /// 1 = largest exposure reduction (by mean A(8), then mean VDV); ties share a rank.
     pub rank: usize,
 }
@@ -496,6 +507,8 @@ pub fn run_fleet(
 ) -> Result<FleetResult> {
     f.validate()?;
     let seats = f.seat_models()?;
+    // the scenario the comparisons use for the seat top (compare::compare_source)
+    let scenario = analysis.shocks.unwrap_or_default();
     let mut machines = Vec::new();
     for (mi, m) in f.machines.iter().enumerate() {
         let mut masses: Vec<f64> = f
@@ -552,6 +565,8 @@ pub fn run_fleet(
         for seat in &mr.tasks[0].comparison.seats {
             let mut ops = Vec::new();
             let mut impacts = 0;
+            let mut conditions = Vec::new();
+            let mut applicable = true;
             for t in &mr.tasks {
                 let r = t
                     .comparison
@@ -559,7 +574,15 @@ pub fn run_fleet(
                     .ok_or_else(|| Error::input("missing result"))?;
                 ops.push(r.analysis.operation(&t.name, t.hours * 3600.0));
                 impacts += r.endstop_impacts;
+                let d = &r.iso2631_5.dose;
+                conditions.push(Condition {
+                    dz: d.dz,
+                    tm_s: d.duration_s,
+                    td_s: t.hours * 3600.0,
+                });
+                applicable &= d.applicable;
             }
+            let shock = scenario.assess(combine_daily(&conditions), applicable)?;
             let daily = exposure::daily(&ops, CombinationRule::PerAxis, Limits::default())?;
             let e = &daily.exposure;
             options.push(OptionDay {
@@ -571,6 +594,8 @@ pub fn run_fleet(
                 status: e.status,
                 a8_change_pct: None,
                 endstop_impacts: impacts,
+                ruled_out_by_shocks: shock.r_factor >= R_RULE_OUT,
+                iso2631_5: shock,
                 daily,
             });
         }
@@ -606,6 +631,9 @@ pub fn run_fleet(
                 mean_vdv: days.iter().map(|d| d.vdv).sum::<f64>() / n,
                 mean_a8_change_pct: (!changes.is_empty())
                     .then(|| changes.iter().sum::<f64>() / changes.len() as f64),
+                mean_dzd: days.iter().map(|d| d.iso2631_5.dzd).sum::<f64>() / n,
+                max_dzd: days.iter().map(|d| d.iso2631_5.dzd).fold(0.0, f64::max),
+                ruled_out_by_shocks: days.iter().filter(|d| d.ruled_out_by_shocks).count(),
                 rank: 0,
             }
         })

@@ -58,7 +58,7 @@ pub fn fleet_table(f: &FleetResult) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{:<18} {:>6} {:<14} {:<12} {:>7} {:>4} {:>7} {:>4} {:>10} {:>7} {:>7}",
+        "{:<18} {:>6} {:<14} {:<12} {:>7} {:>4} {:>7} {:>4} {:>10} {:>7} {:>7} {:>7} {:>6} {:>5}",
         "operator",
         "kg",
         "machine",
@@ -69,13 +69,16 @@ pub fn fleet_table(f: &FleetResult) -> String {
         "ax",
         "status",
         "dA(8)",
-        "impacts"
+        "impacts",
+        "D_zd",
+        "S_d",
+        "R"
     );
     for o in &f.operators {
         for d in &o.options {
             let _ = writeln!(
                 s,
-                "{:<18} {:>6.1} {:<14} {:<12} {:>7.3} {:>4} {:>7.2} {:>4} {:>10} {:>7} {:>7}",
+                "{:<18} {:>6.1} {:<14} {:<12} {:>7.3} {:>4} {:>7.2} {:>4} {:>10} {:>7} {:>7} {:>7.2} {:>6.3} {:>4.2}{}",
                 o.operator,
                 o.mass_kg,
                 o.machine,
@@ -88,7 +91,11 @@ pub fn fleet_table(f: &FleetResult) -> String {
                 d.a8_change_pct
                     .map(|v| format!("{v:+.0}%"))
                     .unwrap_or_else(|| "-".into()),
-                d.endstop_impacts
+                d.endstop_impacts,
+                d.iso2631_5.dzd,
+                d.iso2631_5.sd_mpa,
+                d.iso2631_5.r_factor,
+                if d.iso2631_5.applicable { "" } else { "*" }
             );
         }
     }
@@ -110,16 +117,25 @@ pub fn fleet_table(f: &FleetResult) -> String {
     for x in sum {
         let _ = writeln!(
             s,
-            "  {}. {:<12} mean A(8) {:.3} m/s^2 ({}), {} of {} operators at/above EAV, {} at/above ELV",
+            "  {}. {:<12} mean A(8) {:.3} m/s^2 ({}), {} of {} operators at/above EAV, {} at/above ELV; mean D_zd {:.2} m/s^2 (max {:.2}), {} ruled out by shocks",
             x.rank,
             x.seat,
             x.mean_a8,
             x.mean_a8_change_pct.map(|v| format!("{v:+.1} % vs stock")).unwrap_or_else(|| "baseline".into()),
             x.at_or_above_eav,
             x.operators,
-            x.at_or_above_elv
+            x.at_or_above_elv,
+            x.mean_dzd,
+            x.max_dzd,
+            x.ruled_out_by_shocks
         );
     }
+    let _ = writeln!(
+        s,
+        "shocks (ISO 2631-5:2018, seat top, tasks combined by Formula (5)): D_zd m/s^2, S_d MPa, R factor; ruled out when R >= {} (ISO 2631-5:2004 Annex C high probability); * = {}",
+        wbv::metrics::iso2631_5::R_RULE_OUT,
+        wbv::metrics::iso2631_5::INDICATIVE
+    );
     s
 }
 

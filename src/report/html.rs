@@ -603,12 +603,12 @@ pub fn comparison_section(c: &Comparison, curves: &[Curve], prefix: &str) -> Res
     for n in &c.notes {
         let _ = writeln!(h, "<li class=\"note\">{}</li>", esc(&n.to_string()));
     }
-    h.push_str("</ul>\n<table><tr><th>seat</th><th>mass kg</th><th>SEAT</th><th>a<sub>wz</sub></th><th>VDV<sub>z</sub></th><th>MTVV<sub>z</sub></th><th>CF</th><th>A(8)</th><th>axis</th><th>VDV</th><th>status</th><th>to EAV</th><th>impacts</th><th>ΔA(8) vs stock</th></tr>\n");
+    h.push_str("</ul>\n<table><tr><th>seat</th><th>mass kg</th><th>SEAT</th><th>a<sub>wz</sub></th><th>VDV<sub>z</sub></th><th>MTVV<sub>z</sub></th><th>CF</th><th>A(8)</th><th>axis</th><th>VDV</th><th>status</th><th>to EAV</th><th>impacts</th><th>ΔA(8) vs stock</th><th>D<sub>zd</sub></th><th>S<sub>d</sub> MPa</th><th>R</th></tr>\n");
     for r in &c.results {
         let z = &r.axes["z"].metrics;
         let _ = writeln!(
             h,
-            "<tr class=\"{}\"><td class=\"l\">{}</td><td>{}</td><td>{:.2}</td><td>{:.3}</td><td>{:.2}</td><td>{:.3}</td><td>{:.1}</td><td>{:.3}</td><td>{}</td><td>{:.2}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            "<tr class=\"{}\"><td class=\"l\">{}</td><td>{}</td><td>{:.2}</td><td>{:.3}</td><td>{:.2}</td><td>{:.3}</td><td>{:.1}</td><td>{:.3}</td><td>{}</td><td>{:.2}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.2}</td><td>{:.3}</td><td>{:.2}{}</td></tr>",
             status_class(r.status),
             esc(&r.seat),
             r.mass_kg,
@@ -624,9 +624,18 @@ pub fn comparison_section(c: &Comparison, curves: &[Curve], prefix: &str) -> Res
             fmt_hours(r.time_to_eav_h.a8),
             r.endstop_impacts,
             r.change_vs_stock.map(|c| format!("{:+.0} %", c.a8_pct)).unwrap_or_else(|| "-".into()),
+            r.iso2631_5.dzd,
+            r.iso2631_5.sd_mpa,
+            r.iso2631_5.r_factor,
+            if r.iso2631_5.dose.applicable { "" } else { "*" },
         );
     }
     h.push_str("</table>\n");
+    let mut verdict = String::new();
+    super::shocks::compare_verdict(c, &mut verdict);
+    for l in verdict.lines() {
+        let _ = writeln!(h, "<p class=\"note\">{}</p>", esc(l));
+    }
     for (id, cap, svg) in [
         (CHARTS[0], "A(8) per option and mass, with the EAV (0.5) and ELV (1.15 m/s²) of 2002/44/EC.", &a8),
         (CHARTS[1], "VDV per option and mass, with the EAV (9.1) and ELV (21 m/s^1.75).", &vdv),
@@ -716,12 +725,12 @@ pub fn render_fleet_html(
             s.mean_a8_change_pct.map(|v| format!("{v:+.1} %")).unwrap_or_else(|| "-".into())
         );
     }
-    h.push_str("</table>\n<h2>Operators</h2>\n<table><tr><th>operator</th><th>kg</th><th>machine</th><th>seat option</th><th>A(8)</th><th>axis</th><th>VDV</th><th>axis</th><th>status</th><th>ΔA(8)</th><th>impacts</th></tr>\n");
+    h.push_str("</table>\n<h2>Operators</h2>\n<table><tr><th>operator</th><th>kg</th><th>machine</th><th>seat option</th><th>A(8)</th><th>axis</th><th>VDV</th><th>axis</th><th>status</th><th>ΔA(8)</th><th>impacts</th><th>D<sub>zd</sub></th><th>S<sub>d</sub> MPa</th><th>R</th></tr>\n");
     for o in &f.operators {
         for d in &o.options {
             let _ = writeln!(
                 h,
-                "<tr class=\"{}\"><td class=\"l\">{}</td><td>{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{:.3}</td><td>{}</td><td>{:.2}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                "<tr class=\"{}\"><td class=\"l\">{}</td><td>{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{:.3}</td><td>{}</td><td>{:.2}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.2}</td><td>{:.3}</td><td>{:.2}{}</td></tr>",
                 status_class(d.status),
                 esc(&o.operator),
                 o.mass_kg,
@@ -733,7 +742,11 @@ pub fn render_fleet_html(
                 super::axis_or_dash(d.vdv_axis),
                 d.status.label(),
                 d.a8_change_pct.map(|v| format!("{v:+.0} %")).unwrap_or_else(|| "-".into()),
-                d.endstop_impacts
+                d.endstop_impacts,
+                d.iso2631_5.dzd,
+                d.iso2631_5.sd_mpa,
+                d.iso2631_5.r_factor,
+                if d.iso2631_5.applicable { "" } else { "*" }
             );
         }
     }

@@ -237,7 +237,7 @@ pub fn compare_table(c: &Comparison) -> String {
     );
     let _ = writeln!(
         s,
-        "{:<12} {:>6} {:>6} {:>7} {:>7} {:>7} {:>5} {:>8} {:>8} {:>10} {:>9} {:>7} {:>7} {:>7}",
+        "{:<12} {:>6} {:>6} {:>7} {:>7} {:>7} {:>5} {:>8} {:>8} {:>10} {:>9} {:>7} {:>7} {:>7} {:>7} {:>6} {:>5}",
         "seat",
         "kg",
         "SEAT",
@@ -251,13 +251,16 @@ pub fn compare_table(c: &Comparison) -> String {
         "to EAV",
         "impacts",
         "dA(8)",
-        "dVDV"
+        "dVDV",
+        "D_zd",
+        "S_d",
+        "R"
     );
     for r in &c.results {
         let z = &r.axes["z"].metrics;
         let _ = writeln!(
             s,
-            "{:<12} {:>6.1} {:>6.2} {:>7.3} {:>7.2} {:>7.3} {:>5.1} {:>6.3} {} {:>6.2} {} {:>10} {:>9} {:>7} {:>7} {:>7}",
+            "{:<12} {:>6.1} {:>6.2} {:>7.3} {:>7.2} {:>7.3} {:>5.1} {:>6.3} {} {:>6.2} {} {:>10} {:>9} {:>7} {:>7} {:>7} {:>7.2} {:>6.3} {:>4.2}{}",
             r.seat,
             r.mass_kg,
             r.seat_factor,
@@ -274,9 +277,14 @@ pub fn compare_table(c: &Comparison) -> String {
             r.endstop_impacts,
             pct(r.change_vs_stock.map(|c| c.a8_pct)),
             pct(r.change_vs_stock.map(|c| c.vdv_pct)),
+            r.iso2631_5.dzd,
+            r.iso2631_5.sd_mpa,
+            r.iso2631_5.r_factor,
+            if r.iso2631_5.dose.applicable { "" } else { "*" },
         );
     }
     s.push('\n');
+    shocks::compare_verdict(c, &mut s);
     for n in &c.notes {
         let _ = writeln!(s, "note: {n}");
     }
@@ -297,14 +305,14 @@ pub fn compare_table(c: &Comparison) -> String {
 /// `wbv compare --format csv`: one row per seat x mass.
 pub fn compare_csv(c: &Comparison) -> String {
     let mut s = String::from(
-        "seat,mass_kg,preload,seat_factor,vdv_ratio,aw_z,vdv_z,mtvv_z,crest_factor_z,a8,a8_axis,vdv,vdv_axis,status,time_to_eav_a8_h,time_to_elv_a8_h,time_to_eav_vdv_h,time_to_elv_vdv_h,endstop_impacts,a8_change_pct,vdv_change_pct\n",
+        "seat,mass_kg,preload,seat_factor,vdv_ratio,aw_z,vdv_z,mtvv_z,crest_factor_z,a8,a8_axis,vdv,vdv_axis,status,time_to_eav_a8_h,time_to_elv_a8_h,time_to_eav_vdv_h,time_to_elv_vdv_h,endstop_impacts,a8_change_pct,vdv_change_pct,dz,peaks,peak_max,applicable,regime,dzd,sd_mpa,r_factor,probability,ruled_out\n",
     );
     let o = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
     for r in &c.results {
         let z = &r.axes["z"].metrics;
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             csv_field(&r.seat),
             r.mass_kg,
             r.preload.key(),
@@ -326,6 +334,7 @@ pub fn compare_csv(c: &Comparison) -> String {
             r.endstop_impacts,
             o(r.change_vs_stock.map(|c| c.a8_pct)),
             o(r.change_vs_stock.map(|c| c.vdv_pct)),
+            shocks::seat_csv_cells(&r.iso2631_5),
         );
     }
     s
@@ -333,12 +342,12 @@ pub fn compare_csv(c: &Comparison) -> String {
 
 /// One row per operator x seat option of a fleet (`wbv fleet --format csv`, `operators.csv`).
 pub fn fleet_operators_csv(f: &crate::fleet::FleetResult) -> String {
-    let mut s = String::from("operator,mass_kg,machine,seat,a8,a8_axis,vdv,vdv_axis,status,a8_change_pct,endstop_impacts\n");
+    let mut s = String::from("operator,mass_kg,machine,seat,a8,a8_axis,vdv,vdv_axis,status,a8_change_pct,endstop_impacts,dzd,sd_mpa,r_factor,probability,iso2631_5_applicable,ruled_out_by_shocks\n");
     for o in &f.operators {
         for d in &o.options {
             let _ = writeln!(
                 s,
-                "{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 csv_field(&o.operator),
                 o.mass_kg,
                 csv_field(&o.machine),
@@ -349,7 +358,13 @@ pub fn fleet_operators_csv(f: &crate::fleet::FleetResult) -> String {
                 axis_or_dash(d.vdv_axis),
                 d.status.key(),
                 d.a8_change_pct.map(|v| v.to_string()).unwrap_or_default(),
-                d.endstop_impacts
+                d.endstop_impacts,
+                d.iso2631_5.dzd,
+                d.iso2631_5.sd_mpa,
+                d.iso2631_5.r_factor,
+                d.iso2631_5.probability,
+                d.iso2631_5.applicable,
+                d.ruled_out_by_shocks
             );
         }
     }

@@ -3,6 +3,7 @@
 //! `axes.z.msdv`, `comfort`).
 
 use crate::analysis::{Analysis, Axis};
+use crate::compare::{Comparison, SeatShock};
 use crate::metrics::iso2631_5::{ShockDose, ShockExposure};
 use std::fmt::Write as _;
 
@@ -155,4 +156,50 @@ pub fn csv_cells(a: &Analysis, axis: Option<Axis>) -> String {
         }
     }
     c
+}
+
+/// CSV cells of a seat result (`dz,...,ruled_out`, no leading comma).
+pub fn seat_csv_cells(x: &SeatShock) -> String {
+    let d = &x.dose;
+    format!(
+        "{},{},{},{},{},{},{},{},{},{}",
+        d.dz,
+        d.peaks,
+        d.peak_max,
+        d.applicable,
+        d.regime.key(),
+        x.dzd,
+        x.sd_mpa,
+        x.r_factor,
+        x.probability,
+        x.ruled_out
+    )
+}
+
+/// The lines saying which options the shocks rule out.
+pub fn compare_verdict(c: &Comparison, s: &mut String) {
+    let v = &c.shocks;
+    let _ = writeln!(
+        s,
+        "shocks (ISO 2631-5:2018, seat top): D_zd daily dose m/s^2, S_d MPa, R factor; * = {}",
+        crate::metrics::iso2631_5::INDICATIVE
+    );
+    if v.ruled_out.is_empty() {
+        let _ = writeln!(s, "shocks rule out no option; criterion: {}", v.criterion);
+    }
+    for r in &v.ruled_out {
+        let masses: Vec<String> = r.masses_kg.iter().map(|m| format!("{m}")).collect();
+        let _ = writeln!(
+            s,
+            "shocks rule out {} at {} kg{}; criterion: {}",
+            r.seat,
+            masses.join(", "),
+            if r.applicable {
+                String::new()
+            } else {
+                format!(" ({})", crate::metrics::iso2631_5::INDICATIVE)
+            },
+            v.criterion
+        );
+    }
 }
