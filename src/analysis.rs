@@ -46,6 +46,16 @@ pub enum Method {
     Fft,
 }
 
+impl Method {
+    /// The serde spelling: `iir`, `fft`.
+    pub fn key(self) -> &'static str {
+        match self {
+            Method::Iir => "iir",
+            Method::Fft => "fft",
+        }
+    }
+}
+
 /// Options of an analysis.
 #[derive(Debug, Clone)]
 pub struct AnalysisOptions {
@@ -75,6 +85,9 @@ pub struct AnalysisOptions {
     /// Comfort (ISO 2631-1 8.2) with the axes measured at this point; the
     /// weightings must be the point's ([`Point::weightings`]).
     pub comfort: Option<Point>,
+    /// Keep the energies of consecutive segments of this length, s (for the
+    /// sampling uncertainty of `wbv assess`); None: not kept.
+    pub segment_s: Option<f64>,
 }
 
 impl Default for AnalysisOptions {
@@ -92,6 +105,7 @@ impl Default for AnalysisOptions {
             shocks: None,
             msdv: false,
             comfort: None,
+            segment_s: None,
         }
     }
 }
@@ -107,6 +121,10 @@ pub struct InputInfo {
     /// Free-form notes on how the input was read (columns, units).
     #[serde(default)]
     pub notes: Vec<String>,
+    /// Source column, sign and units of each axis read from a log (empty
+    /// for synthetic sources).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub columns: BTreeMap<String, crate::signal::SourceColumn>,
 }
 
 impl InputInfo {
@@ -118,6 +136,7 @@ impl InputInfo {
             samples,
             duration_s: samples as f64 / fs,
             notes: Vec::new(),
+            columns: BTreeMap::new(),
         }
     }
 }
@@ -245,6 +264,9 @@ pub struct AxisResult {
     /// 1 s linear running r.m.s., one value per second (only with history).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub running_rms_1s: Option<Vec<f32>>,
+    /// Energies of consecutive segments (only with `segment_s`).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub segments: Option<crate::metrics::Segments>,
     /// 1/3-octave spectrum (only with `spectrum`).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub spectrum: Option<BandSpectrum>,
@@ -311,8 +333,11 @@ impl Analysis {
 
 /// Per-axis processing chain (filter + accumulators), one per present axis.
 struct Chain {
-    /// The IIR weighting (None in FFT mode when fs is below the IIR minimum).
+    /// The IIR weighting (None in FFT mode).
     filter: Option<weighting::SosFilter>,
+    /// FFT mode: the raw record, held until `finish` weights it at once.
+    held: Option<Vec<f64>>,
+    weighting: Weighting,
     acc: AxisAccumulator,
     spectrum: Option<SpectrumAccumulator>,
     scratch: Vec<f64>,
@@ -338,10 +363,9 @@ pub const PRIME_SECONDS: f64 = 1.0;
 
 impl Chain {
     fn run(&mut self, raw: &[f64]) {
-        let filter = self
-            .filter
-            .as_mut()
-            .expect("AnalysisSink::push needs an IIR weighting (Method::Iir)");
+        let Some(filter) = self.filter.as_mut() else {
+            return;
+        };
         self.scratch.clear();
         self.scratch.extend_from_slice(raw);
         filter.process_block(&mut self.scratch);
@@ -391,6 +415,10 @@ impl Chain {
     }
 
     fn push(&mut self, raw: &[f64]) {
+        if let Some(h) = self.held.as_mut() {
+            h.extend_from_slice(raw);
+            return;
+        }
         if self.primed {
             self.run(raw);
             return;
@@ -411,6 +439,7 @@ impl Chain {
 /// themselves (e.g. a seat simulator).
 pub struct AnalysisSink {
     opts: AnalysisOptions,
+    fs: f64,
     chains: [Option<Chain>; 3],
 }
 
@@ -507,18 +536,25 @@ impl AnalysisSink {
                     )
                 }
                 // the FFT path applies the analog response at any rate
-                Method::Fft => (
-                    SosPlan::design(opts.weightings[i], fs)
-                        .ok()
-                        .map(|p| p.filter()),
-                    0.0,
-                ),
+                Method::Fft => (None, 0.0),
             };
             let mut acc = AxisAccumulator::new(fs, opts.tau_s);
             if opts.history {
                 acc = acc.with_history();
             }
+            if let Some(l) = opts.segment_s {
+                if !(l.is_finite() && l > 0.0) {
+                    return Err(Error::Argument {
+                        what: "segment length".into(),
+                        value: l.to_string(),
+                        message: "must be a positive number of seconds".into(),
+                    });
+                }
+                acc = acc.with_segments(l);
+            }
             chains[i] = Some(Chain {
+                held: (opts.method == Method::Fft).then(Vec::new),
+                weighting: opts.weightings[i],
                 filter,
                 acc,
                 spectrum: opts.spectrum.then(|| SpectrumAccumulator::new(fs)),
@@ -536,15 +572,14 @@ impl AnalysisSink {
         }
         Ok(AnalysisSink {
             opts: opts.clone(),
+            fs,
             chains,
         })
     }
 
-    /// Weight and accumulate one block (IIR path).
-    ///
-    /// # Panics
-    /// If the sink was made for [`Method::Fft`] at a rate the IIR design
-    /// rejects (a contract break: use [`analyze_source`] for FFT).
+    /// Weight and accumulate one block (IIR), or hold it for the FFT
+    /// weighting of the whole record in [`AnalysisSink::finish`] (FFT: memory
+    /// grows with the record).
     pub fn push(&mut self, block: &Block) {
         for i in 0..3 {
             let (Some(chain), true) = (self.chains[i].as_mut(), block.present[i]) else {
@@ -557,33 +592,17 @@ impl AnalysisSink {
         }
     }
 
-    /// Accumulate one axis whose weighting was applied elsewhere (FFT path).
-    fn push_weighted(&mut self, axis: usize, raw: &[f64], weighted: &[f64]) {
-        if let Some(chain) = self.chains[axis].as_mut() {
-            chain.acc.push(raw, weighted);
-            if !chain.primed {
-                // the IIR-only accumulators start like the streaming path
-                chain.primed = true;
-                let n = chain.prime_len.min(raw.len()).max(1);
-                let mean = raw.iter().take(n).sum::<f64>() / n as f64;
-                if let Some(s) = chain.shock.as_mut() {
-                    s.prime(mean);
-                }
-                if let Some(m) = chain.msdv.as_mut() {
-                    m.prime(mean);
-                }
-            }
-            chain.push_extras(raw);
-        }
-    }
-
     /// Samples accumulated so far (first present axis).
     pub fn samples(&self) -> u64 {
         self.chains
             .iter()
             .flatten()
             .next()
-            .map(|c| c.acc.samples() + c.pending.len() as u64)
+            .map(|c| {
+                c.acc.samples()
+                    + c.pending.len() as u64
+                    + c.held.as_ref().map_or(0, |h| h.len() as u64)
+            })
             .unwrap_or(0)
     }
 
@@ -592,7 +611,21 @@ impl AnalysisSink {
     /// # Errors
     /// [`Error::Input`] when the record is too short for a metric.
     pub fn finish(mut self, input: InputInfo) -> Result<Analysis> {
+        let fs = self.fs;
         for chain in self.chains.iter_mut().flatten() {
+            if let Some(raw) = chain.held.take() {
+                // FFT path: the analog response applied to the whole record
+                if !raw.is_empty() {
+                    let w = weighting::weight_fft(chain.weighting, fs, &raw)?;
+                    chain.acc.push(&raw, &w);
+                    // the IIR-only accumulators start like the streaming path
+                    let n = chain.prime_len.min(raw.len());
+                    let mean = raw[..n].iter().sum::<f64>() / n as f64;
+                    chain.prime(mean);
+                    chain.push_extras(&raw);
+                }
+                chain.primed = true;
+            }
             chain.flush();
         }
         let opts = &self.opts;
@@ -616,6 +649,7 @@ impl AnalysisSink {
                     k: opts.k[i],
                     advisories: Advisory::of_metrics(&metrics),
                     running_rms_1s: chain.acc.history().map(|h| h.to_vec()),
+                    segments: chain.acc.segments().cloned(),
                     spectrum,
                     metrics,
                     weighting_max_deviation_db: chain.deviation_db,
@@ -729,33 +763,10 @@ pub fn analyze_source(
     let present = source.axes();
     let mut sink = AnalysisSink::new(fs, present, opts)?;
     let mut block = Block::new(present);
-    match opts.method {
-        Method::Iir => {
-            while source.next_block(&mut block)? {
-                sink.push(&block);
-                if let Some(p) = progress {
-                    p(sink.samples());
-                }
-            }
-        }
-        Method::Fft => {
-            let mut data: [Vec<f64>; 3] = Default::default();
-            while source.next_block(&mut block)? {
-                for i in 0..3 {
-                    if present[i] {
-                        data[i].extend_from_slice(&block.channels[i]);
-                    }
-                }
-                if let Some(p) = progress {
-                    p(data.iter().map(|d| d.len()).max().unwrap_or(0) as u64);
-                }
-            }
-            for i in 0..3 {
-                if present[i] && !data[i].is_empty() {
-                    let w = weighting::weight_fft(opts.weightings[i], fs, &data[i])?;
-                    sink.push_weighted(i, &data[i], &w);
-                }
-            }
+    while source.next_block(&mut block)? {
+        sink.push(&block);
+        if let Some(p) = progress {
+            p(sink.samples());
         }
     }
     let samples = sink.samples();
@@ -827,6 +838,37 @@ pub fn analyze_source_threaded(
     })?;
     let samples = sink.samples();
     sink.finish(InputInfo::new(label, fs, samples))
+}
+
+/// Analyse one log file: read it with `csv`, analyse with `opts`, and note
+/// how it was read (`input.notes`, `input.columns`).
+///
+/// # Errors
+/// Any error of [`crate::signal::CsvSource::open`] or [`analyze_source`].
+pub fn analyze_log(
+    path: &std::path::Path,
+    csv: &crate::signal::CsvOptions,
+    opts: &AnalysisOptions,
+) -> Result<Analysis> {
+    let mut src = crate::signal::CsvSource::open(path, csv)?;
+    let mut a = analyze_source(&mut src, opts, None)?;
+    a.input.notes.extend(src.reading_notes());
+    a.input.columns = src.columns();
+    Ok(a)
+}
+
+/// [`analyze_log`] for several files in parallel (rayon); one result per
+/// file in input order, a failing file does not stop the others.
+pub fn analyze_logs(
+    paths: &[std::path::PathBuf],
+    csv: &crate::signal::CsvOptions,
+    opts: &AnalysisOptions,
+) -> Vec<Result<Analysis>> {
+    use rayon::prelude::*;
+    paths
+        .par_iter()
+        .map(|p| analyze_log(p, csv, opts))
+        .collect()
 }
 
 #[cfg(test)]

@@ -10,7 +10,9 @@
 //! day of more than 24 h.
 
 use crate::analysis::{AnalysisOptions, Axis};
-use crate::compare::{compare_source, validate_masses, CompareOptions, Comparison, STOCK_SEAT};
+use crate::compare::{
+    compare_source, validate_masses, CompareOptions, Comparison, ENDSTOP_RATE_LIMIT_PER_MIN,
+};
 use crate::error::{Error, Result};
 use crate::exposure::{self, CombinationRule, Daily, Limits, Status};
 use crate::metrics::iso2631_5::{combine_daily, Condition, ShockExposure, R_RULE_OUT};
@@ -36,6 +38,10 @@ pub struct Settings {
     pub simulate_s: f64,
     /// Seed of synthetic tasks (task i of machine j uses seed + 100 j + i).
     pub seed: u64,
+    /// The option changes are computed against (an option id or name;
+    /// default: the stock seat preset when it is an option).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub baseline: Option<String>,
 }
 
 impl Default for Settings {
@@ -46,6 +52,7 @@ impl Default for Settings {
             rate_hz: 500.0,
             simulate_s: 600.0,
             seed: 1,
+            baseline: None,
         }
     }
 }
@@ -72,6 +79,10 @@ pub struct TaskSpec {
     /// Sample rate of the log if it has no time column.
     #[serde(default)]
     pub log_rate_hz: Option<f64>,
+    /// Precomputed result of this task (`wbv fleet --task N` JSON, relative
+    /// to the fleet file): used instead of simulating ([`crate::fleet_batch`]).
+    #[serde(default)]
+    pub result: Option<PathBuf>,
 }
 
 /// A machine.
@@ -195,7 +206,7 @@ impl Fleet {
         Ok(f)
     }
 
-    fn resolve(&self, p: &Path) -> PathBuf {
+    pub(crate) fn resolve(&self, p: &Path) -> PathBuf {
         if p.is_absolute() {
             p.to_path_buf()
         } else {
@@ -211,13 +222,7 @@ impl Fleet {
         self.settings
             .seats
             .iter()
-            .map(|s| {
-                if s.ends_with(".toml") {
-                    SeatModel::from_toml_file(&self.resolve(Path::new(s)))
-                } else {
-                    SeatModel::preset(s)
-                }
-            })
+            .map(|s| SeatModel::resolve(s, &self.base_dir))
             .collect()
     }
 
@@ -266,7 +271,8 @@ impl Fleet {
                 }
                 total += t.hours;
                 let kinds = [t.terrain.is_some(), t.profile.is_some(), t.log.is_some()];
-                if kinds.iter().filter(|&&k| k).count() != 1 {
+                let n_kinds = kinds.iter().filter(|&&k| k).count();
+                if n_kinds > 1 || (n_kinds == 0 && t.result.is_none()) {
                     return Err(cfg(src, at, "give exactly one of terrain, profile or log"));
                 }
                 if let Some(name) = &t.terrain {
@@ -277,7 +283,16 @@ impl Fleet {
                     c.parse::<LabClass>()
                         .map_err(|e| cfg(src, format!("{at}.profile"), e.to_string()))?;
                 }
-                if let Some(l) = &t.log {
+                if let Some(r) = &t.result {
+                    let p = self.resolve(r);
+                    if !p.is_file() {
+                        return Err(cfg(
+                            src,
+                            format!("{at}.result"),
+                            format!("result file {} not found", p.display()),
+                        ));
+                    }
+                } else if let Some(l) = &t.log {
                     let p = self.resolve(l);
                     if !p.is_file() {
                         return Err(cfg(
@@ -414,14 +429,20 @@ pub struct OptionDay {
     pub vdv: f64,
     pub vdv_axis: Option<Axis>,
     pub status: Status,
-    /// Change of A(8) against the stock seat, % (null for the stock seat or when absent).
+    /// Change of A(8) against the baseline option, % (null for the baseline or without one).
     pub a8_change_pct: Option<f64>,
+    /// End-stop impacts over the simulated records of the tasks.
     pub endstop_impacts: u64,
     /// ISO 2631-5:2018 for the shift: the tasks' doses combined by Formula
-    /// (5), then Annex C; `applicable` only when every task's is.
-    pub iso2631_5: ShockExposure,
+    /// (5), then Annex C; `applicable` only when every task's is (null when
+    /// a task's record was sampled too slowly for ISO 2631-5).
+    pub iso2631_5: Option<ShockExposure>,
     /// R factor at or above [`R_RULE_OUT`]: the shocks rule this option out.
     pub ruled_out_by_shocks: bool,
+    /// Shift-average impact rate: each task's rate weighted by its hours, 1/h.
+    pub impacts_per_hour: f64,
+    /// Some task hits the end stops more than [`ENDSTOP_RATE_LIMIT_PER_MIN`] per minute.
+    pub endstop_flag: bool,
     pub daily: Daily,
 }
 
@@ -435,24 +456,31 @@ pub struct OperatorResult {
 }
 
 /// Fleet-level figures per seat option. Counts are over operator x machine
-/// shifts (one per operator when each drives one machine).
+/// shifts (one per operator when each drives one machine), judged with the
+/// limits stored in each shift's result.
 #[derive(Debug, Clone, Serialize)]
 pub struct OptionSummary {
     pub seat: String,
     pub operators: usize,
+    /// Shifts at or above the EAV (including those above the ELV).
     pub at_or_above_eav: usize,
     pub at_or_above_elv: usize,
     pub mean_a8: f64,
     /// Mean daily VDV, m/s^1.75 (breaks ties of `mean_a8` in the ranking).
     pub mean_vdv: f64,
-    /// Mean A(8) change against the stock seat, % (null without a stock option).
+    /// Mean A(8) change against the baseline, % (null without a baseline).
     pub mean_a8_change_pct: Option<f64>,
-    /// Mean daily ISO 2631-5 dose D_zd, m/s^2, and the largest.
-    pub mean_dzd: f64,
-    pub max_dzd: f64,
+    /// Mean daily ISO 2631-5 dose D_zd, m/s^2, and the largest, over the
+    /// shifts that have one (null: none has).
+    pub mean_dzd: Option<f64>,
+    pub max_dzd: Option<f64>,
     /// Shifts the shocks rule out (R >= [`R_RULE_OUT`]).
     pub ruled_out_by_shocks: usize,
-    /// 1 = largest exposure reduction (by mean A(8), then mean VDV); ties share a rank.
+    /// Highest end-stop impact rate of this option in any task at any mass, 1/min.
+    pub max_impacts_per_min: f64,
+    /// `max_impacts_per_min` above [`ENDSTOP_RATE_LIMIT_PER_MIN`].
+    pub endstop_flag: bool,
+    /// Rank by [`crate::compare::ranking_rule`] (1 = best); ties share a rank.
     pub rank: usize,
 }
 
@@ -464,6 +492,10 @@ pub struct FleetResult {
     pub operators: Vec<OperatorResult>,
     pub summary: Vec<OptionSummary>,
     pub combination_rule: String,
+    /// The option changes are computed against (null: none).
+    pub baseline: Option<String>,
+    /// The rule of `summary[].rank`.
+    pub ranking_rule: String,
 }
 
 fn task_source(
@@ -486,7 +518,13 @@ fn task_source(
     if let Some(floor) = synthetic {
         return floor.source(s.simulate_s, s.rate_hz, seed);
     }
-    let p = f.resolve(t.log.as_ref().expect("validated: one source kind"));
+    let Some(log) = t.log.as_ref() else {
+        return Err(Error::input(format!(
+            "machine `{}`, task `{}`: no terrain, profile or log to simulate (its `result` is read by the fleet reduce)",
+            m.name, t.name
+        )));
+    };
+    let p = f.resolve(log);
     let opts = CsvOptions {
         rate: t.log_rate_hz,
         ..Default::default()
@@ -495,65 +533,130 @@ fn task_source(
 }
 
 /// Run the fleet. `on_task` is called before each task (machine, task) and
-/// `progress` with samples processed within the task.
+/// `progress` with samples processed within the task. With `curves`, each
+/// machine's comparisons carry the transmissibility curves at that machine's
+/// chart mass (computed once per machine).
 ///
 /// # Errors
 /// Validation, source and simulation errors, each naming its origin.
 pub fn run_fleet(
     f: &Fleet,
     analysis: &AnalysisOptions,
+    curves: bool,
     on_task: &dyn Fn(&str, &str),
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Result<FleetResult> {
     f.validate()?;
     let seats = f.seat_models()?;
-    // the scenario the comparisons use for the seat top (compare::compare_source)
-    let scenario = analysis.shocks.unwrap_or_default();
     let mut machines = Vec::new();
     for (mi, m) in f.machines.iter().enumerate() {
-        let mut masses: Vec<f64> = f
-            .operators
-            .iter()
-            .filter(|o| o.drives(&m.name))
-            .map(|o| o.mass_kg)
-            .collect();
-        masses.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
-        masses.dedup();
-        if masses.is_empty() {
-            continue;
+        if let Some(r) = run_machine(f, mi, m, &seats, analysis, curves, on_task, progress)? {
+            machines.push(r);
         }
-        let mut tasks = Vec::new();
-        for (ti, t) in m.tasks.iter().enumerate() {
-            on_task(&m.name, &t.name);
-            let mut src = task_source(f, m, t, f.settings.seed + 100 * mi as u64 + ti as u64)?;
-            let opts = CompareOptions {
-                seats: seats.clone(),
-                masses: masses.clone(),
-                preload: f.settings.preload,
-                analysis: AnalysisOptions {
-                    exposure_s: t.hours * 3600.0,
-                    ..analysis.clone()
-                },
-            };
-            let comparison =
-                compare_source(src.as_mut(), &opts, progress).map_err(|e| match e {
-                    Error::Input { path, message } => Error::Input {
-                        path,
-                        message: format!("machine `{}`, task `{}`: {message}", m.name, t.name),
-                    },
-                    other => other,
-                })?;
-            tasks.push(TaskResult {
-                name: t.name.clone(),
-                hours: t.hours,
-                comparison,
-            });
-        }
-        machines.push(MachineResult {
-            name: m.name.clone(),
-            tasks,
+    }
+    crate::fleet_batch::reduce(f, &seats, machines, analysis.limits)
+}
+
+/// Compare every task of one machine over the masses of its operators
+/// (None when nobody drives it).
+#[allow(clippy::too_many_arguments)]
+fn run_machine(
+    f: &Fleet,
+    mi: usize,
+    m: &MachineSpec,
+    seats: &[SeatModel],
+    analysis: &AnalysisOptions,
+    curves: bool,
+    on_task: &dyn Fn(&str, &str),
+    progress: Option<&(dyn Fn(u64) + Sync)>,
+) -> Result<Option<MachineResult>> {
+    let masses = machine_masses(f, m);
+    if masses.is_empty() {
+        return Ok(None);
+    }
+    let curves = if curves {
+        crate::compare::transmissibility_curves(
+            seats,
+            crate::compare::chart_mass(&masses),
+            f.settings.preload,
+        )?
+    } else {
+        Vec::new()
+    };
+    let mut tasks = Vec::new();
+    for (ti, t) in m.tasks.iter().enumerate() {
+        on_task(&m.name, &t.name);
+        let mut comparison = run_task(f, mi, ti, seats, &masses, analysis, progress)?;
+        comparison.transmissibility = curves.clone();
+        tasks.push(TaskResult {
+            name: t.name.clone(),
+            hours: t.hours,
+            comparison,
         });
     }
+    Ok(Some(MachineResult {
+        name: m.name.clone(),
+        tasks,
+    }))
+}
+
+/// Operator masses of machine `m`, ascending, without repeats (empty when
+/// nobody drives it).
+pub(crate) fn machine_masses(f: &Fleet, m: &MachineSpec) -> Vec<f64> {
+    let mut masses: Vec<f64> = f
+        .operators
+        .iter()
+        .filter(|o| o.drives(&m.name))
+        .map(|o| o.mass_kg)
+        .collect();
+    masses.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
+    masses.dedup();
+    masses
+}
+
+/// The comparison of task `ti` of machine `mi` over `masses` (the map step
+/// of a fleet: independent of every other task).
+pub(crate) fn run_task(
+    f: &Fleet,
+    mi: usize,
+    ti: usize,
+    seats: &[SeatModel],
+    masses: &[f64],
+    analysis: &AnalysisOptions,
+    progress: Option<&(dyn Fn(u64) + Sync)>,
+) -> Result<Comparison> {
+    let (m, t) = (&f.machines[mi], &f.machines[mi].tasks[ti]);
+    {
+        let mut src = task_source(f, m, t, f.settings.seed + 100 * mi as u64 + ti as u64)?;
+        let opts = CompareOptions {
+            seats: seats.to_vec(),
+            masses: masses.to_vec(),
+            preload: f.settings.preload,
+            analysis: AnalysisOptions {
+                exposure_s: t.hours * 3600.0,
+                ..analysis.clone()
+            },
+            baseline: f.settings.baseline.clone(),
+            curves: false,
+        };
+        compare_source(src.as_mut(), &opts, progress).map_err(|e| match e {
+            Error::Input { path, message } => Error::Input {
+                path,
+                message: format!("machine `{}`, task `{}`: {message}", m.name, t.name),
+            },
+            other => other,
+        })
+    }
+}
+
+/// Each operator's day on each machine they drive, per seat option: the
+/// tasks combined per axis (`wbv daily` rules) with the evaluation's limits.
+pub(crate) fn operator_days(
+    f: &Fleet,
+    machines: &[crate::fleet_batch::MachineDigest],
+    baseline: Option<&str>,
+    limits: Limits,
+) -> Result<Vec<OperatorResult>> {
     let mut operators = Vec::new();
     for (o, mr) in f.operators.iter().flat_map(|o| {
         machines
@@ -564,9 +667,9 @@ pub fn run_fleet(
         let mut options = Vec::new();
         for seat in &mr.tasks[0].comparison.seats {
             let mut ops = Vec::new();
-            let mut impacts = 0;
-            let mut conditions = Vec::new();
-            let mut applicable = true;
+            let (mut impacts, mut impact_hours, mut flag) = (0, 0.0, false);
+            let (mut conditions, mut applicable, mut scenario) = (Vec::new(), true, None);
+            let mut complete = true;
             for t in &mr.tasks {
                 let r = t
                     .comparison
@@ -574,17 +677,32 @@ pub fn run_fleet(
                     .ok_or_else(|| Error::input("missing result"))?;
                 ops.push(r.analysis.operation(&t.name, t.hours * 3600.0));
                 impacts += r.endstop_impacts;
-                let d = &r.iso2631_5.dose;
-                conditions.push(Condition {
-                    dz: d.dz,
-                    tm_s: d.duration_s,
-                    td_s: t.hours * 3600.0,
-                });
-                applicable &= d.applicable;
+                impact_hours += r.impacts_per_min * 60.0 * t.hours;
+                flag |= r.endstop_flag;
+                // the seat top carries ISO 2631-5 where fs allows (compare::compare_source)
+                match (
+                    r.analysis.axis(Axis::Z).and_then(|z| z.iso2631_5.as_ref()),
+                    r.analysis.exposure.iso2631_5.as_ref(),
+                ) {
+                    (Some(d), Some(x)) => {
+                        conditions.push(Condition {
+                            dz: d.dz,
+                            tm_s: d.duration_s,
+                            td_s: t.hours * 3600.0,
+                        });
+                        applicable &= d.applicable;
+                        scenario = Some(x.scenario);
+                    }
+                    _ => complete = false,
+                }
             }
-            let shock = scenario.assess(combine_daily(&conditions), applicable)?;
-            let daily = exposure::daily(&ops, CombinationRule::PerAxis, Limits::default())?;
+            let shock = match (complete, scenario) {
+                (true, Some(c)) => Some(c.assess(combine_daily(&conditions), applicable)?),
+                _ => None,
+            };
+            let daily = exposure::daily(&ops, CombinationRule::PerAxis, limits)?;
             let e = &daily.exposure;
+            let hours = e.exposure_time_h;
             options.push(OptionDay {
                 seat: seat.clone(),
                 a8: e.a8,
@@ -594,15 +712,24 @@ pub fn run_fleet(
                 status: e.status,
                 a8_change_pct: None,
                 endstop_impacts: impacts,
-                ruled_out_by_shocks: shock.r_factor >= R_RULE_OUT,
+                ruled_out_by_shocks: shock.as_ref().is_some_and(|x| x.r_factor >= R_RULE_OUT),
                 iso2631_5: shock,
+                impacts_per_hour: if hours > 0.0 {
+                    impact_hours / hours
+                } else {
+                    0.0
+                },
+                endstop_flag: flag,
                 daily,
             });
         }
-        if let Some(stock) = options.iter().find(|d| d.seat == STOCK_SEAT).map(|d| d.a8) {
+        if let Some(base) = baseline
+            .and_then(|b| options.iter().find(|d| d.seat == b))
+            .map(|d| d.a8)
+        {
             for d in &mut options {
-                if d.seat != STOCK_SEAT && stock > 0.0 {
-                    d.a8_change_pct = Some(100.0 * (d.a8 / stock - 1.0));
+                if Some(d.seat.as_str()) != baseline && base > 0.0 {
+                    d.a8_change_pct = Some(crate::compare::pct_change(d.a8, base));
                 }
             }
         }
@@ -613,59 +740,58 @@ pub fn run_fleet(
             options,
         });
     }
-    let mut summary: Vec<OptionSummary> = seats
+    Ok(operators)
+}
+
+/// Fleet figures per option, ranked by [`crate::compare::ranking_rule`].
+pub(crate) fn summarize(
+    ids: &[String],
+    operators: &[OperatorResult],
+    machines: &[crate::fleet_batch::MachineDigest],
+) -> Vec<OptionSummary> {
+    let mut summary: Vec<OptionSummary> = ids
         .iter()
-        .map(|s| {
+        .map(|id| {
             let days: Vec<&OptionDay> = operators
                 .iter()
-                .flat_map(|o| o.options.iter().filter(|d| d.seat == s.name()))
+                .flat_map(|o| o.options.iter().filter(|d| &d.seat == id))
                 .collect();
             let n = days.len().max(1) as f64;
             let changes: Vec<f64> = days.iter().filter_map(|d| d.a8_change_pct).collect();
+            let dzd: Vec<f64> = days
+                .iter()
+                .filter_map(|d| d.iso2631_5.as_ref().map(|x| x.dzd))
+                .collect();
+            let max_rate = machines
+                .iter()
+                .flat_map(|m| &m.tasks)
+                .flat_map(|t| t.comparison.results.iter().filter(|r| &r.seat == id))
+                .map(|r| r.impacts_per_min)
+                .fold(0.0, f64::max);
             OptionSummary {
-                seat: s.name().to_string(),
+                seat: id.clone(),
                 operators: days.len(),
-                at_or_above_eav: days.iter().filter(|d| d.status != Status::BelowEav).count(),
+                at_or_above_eav: days.iter().filter(|d| d.status.at_or_above_eav()).count(),
                 at_or_above_elv: days.iter().filter(|d| d.status == Status::AboveElv).count(),
                 mean_a8: days.iter().map(|d| d.a8).sum::<f64>() / n,
                 mean_vdv: days.iter().map(|d| d.vdv).sum::<f64>() / n,
                 mean_a8_change_pct: (!changes.is_empty())
                     .then(|| changes.iter().sum::<f64>() / changes.len() as f64),
-                mean_dzd: days.iter().map(|d| d.iso2631_5.dzd).sum::<f64>() / n,
-                max_dzd: days.iter().map(|d| d.iso2631_5.dzd).fold(0.0, f64::max),
+                mean_dzd: (!dzd.is_empty()).then(|| dzd.iter().sum::<f64>() / dzd.len() as f64),
+                max_dzd: dzd.iter().copied().reduce(f64::max),
                 ruled_out_by_shocks: days.iter().filter(|d| d.ruled_out_by_shocks).count(),
+                max_impacts_per_min: max_rate,
+                endstop_flag: max_rate > ENDSTOP_RATE_LIMIT_PER_MIN,
                 rank: 0,
             }
         })
         .collect();
-    let mut order: Vec<usize> = (0..summary.len()).collect();
-    order.sort_by(|&a, &b| {
-        let key = |i: usize| (summary[i].mean_a8, summary[i].mean_vdv);
-        key(a)
-            .partial_cmp(&key(b))
-            .unwrap_or(std::cmp::Ordering::Equal)
-    });
-    // competition ranking: options with equal daily values share a rank
-    let mut prev: Option<(f64, f64, usize)> = None;
-    for (pos, &i) in order.iter().enumerate() {
-        let key = (summary[i].mean_a8, summary[i].mean_vdv);
-        let rank = match prev {
-            Some((a, v, r))
-                if (a - key.0).abs() <= 1e-9 * a.abs().max(1e-12)
-                    && (v - key.1).abs() <= 1e-9 * v.abs().max(1e-12) =>
-            {
-                r
-            }
-            _ => pos + 1,
-        };
-        summary[i].rank = rank;
-        prev = Some((key.0, key.1, rank));
+    let keys: Vec<(bool, f64, f64)> = summary
+        .iter()
+        .map(|s| (s.endstop_flag, s.mean_a8, s.mean_vdv))
+        .collect();
+    for (s, r) in summary.iter_mut().zip(crate::compare::rank(&keys)) {
+        s.rank = r;
     }
-    Ok(FleetResult {
-        source: f.source_name.clone(),
-        machines,
-        operators,
-        summary,
-        combination_rule: CombinationRule::PerAxis.describe().to_string(),
-    })
+    summary
 }

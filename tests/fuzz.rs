@@ -139,7 +139,7 @@ impl Tally {
 }
 
 fn kind(e: &Error) -> &'static str {
-    match e {
+    match e.root() {
         Error::Io { .. } => "Io",
         Error::Parse { .. } => "Parse",
         Error::Input { .. } => "Input",
@@ -169,7 +169,7 @@ fn check_error(e: &Error, path: &Path, lines: u64) -> Result<(), String> {
     if shown.trim().is_empty() {
         return Err(format!("empty error message: {e:?}"));
     }
-    match e {
+    match e.root() {
         Error::Parse {
             path: p,
             line,
@@ -519,6 +519,37 @@ fn csv_seeds() -> Vec<Vec<u8>> {
     seeds.push(generated_log(1100, 250.0, ",", false));
     seeds.push(generated_log(1030, 200.0, ";", true));
     seeds.push(generated_log(300, 500.0, "\t", false));
+    // issue-9 reader paths: blank-separated, UTF-16 with BOM, units row,
+    // date-time and millisecond time columns, numpy comment header
+    seeds.push(generated_log(600, 500.0, "  ", false));
+    let utf16 = String::from_utf8(generated_log(300, 250.0, ";", true)).unwrap();
+    let mut u = vec![0xFF, 0xFE];
+    for c in utf16.encode_utf16() {
+        u.extend_from_slice(&c.to_le_bytes());
+    }
+    seeds.push(u);
+    let mut dt = String::from("# units: g\n# sample_rate_hz: 250\nTimestamp,x,z\ns,g,g\n");
+    let mut ms = String::from("time_ms,x,z\n");
+    let mut np = String::from("# t x z\n");
+    for i in 0..400u32 {
+        let ts = i * 4;
+        dt.push_str(&format!(
+            "2024-05-01T10:00:{:02}.{:03}Z,0.01,1.0{}\n",
+            ts / 1000,
+            ts % 1000,
+            i % 7
+        ));
+        ms.push_str(&format!("{ts},0.1,9.8{}\n", i % 5));
+        np.push_str(&format!(
+            "{:.6e} {:.6e} {:.6e}\n",
+            ts as f64 / 1000.0,
+            0.1,
+            9.8 + (i % 3) as f64 * 0.01
+        ));
+    }
+    seeds.push(dt.into_bytes());
+    seeds.push(ms.into_bytes());
+    seeds.push(np.into_bytes());
     // head of the shipped sample log (metadata, g units, 500 Hz)
     let log = std::fs::read(Path::new(MANIFEST).join("profiles/logs/tractor-field.csv")).unwrap();
     let cut = log
@@ -597,6 +628,7 @@ fn csv_options() -> impl Strategy<Value = CsvOptions> {
                 ignore_time,
                 resample,
                 block_len,
+                ..CsvOptions::default()
             },
         )
 }
@@ -1382,12 +1414,14 @@ fn durations_and_masses_round_trip() {
             }
             expect += v * f;
         }
+        // a bare number (no unit at all) is refused since issue 9
+        let bare = parts.len() == 1 && parts[0].2 == 3;
         match wbv::exposure::parse_duration(&text) {
             Ok(v) => prop_assert!(
-                (v - expect).abs() <= 1e-9 * expect.max(1.0),
+                !bare && (v - expect).abs() <= 1e-9 * expect.max(1.0),
                 "{text}: {v} vs {expect}"
             ),
-            Err(e) => prop_assert!(expect == 0.0, "{text}: {e}"),
+            Err(e) => prop_assert!(expect == 0.0 || bare, "{text}: {e}"),
         }
         let list: Vec<String> = masses.iter().map(|m| format!("{m}")).collect();
         let got = wbv::compare::parse_masses(&list.join(", ")).unwrap();

@@ -25,6 +25,8 @@ fn dzd_separates_qzs_and_damped_qzs_on_the_demo_farm_track() {
             exposure_s: 2.0 * 3600.0,
             ..AnalysisOptions::default()
         },
+        baseline: None,
+        curves: false,
     };
     let c = compare_source(&mut src, &opts, None).unwrap();
     let json = serde_json::to_value(&c).unwrap();
@@ -43,7 +45,7 @@ fn dzd_separates_qzs_and_damped_qzs_on_the_demo_farm_track() {
             assert!(!s[k].is_null(), "{} {} kg: {k} missing", r.seat, r.mass_kg);
         }
         // the numbers are the Clause 5 / Annex C chain of the seat top
-        let x = &r.iso2631_5;
+        let x = r.iso2631_5.as_ref().unwrap();
         let dzd = daily_dose(x.dose.dz, 7200.0, x.dose.duration_s);
         assert!((x.dzd / dzd - 1.0).abs() < 1e-12);
         assert!((x.sd_mpa - 0.029 * x.dzd).abs() < 1e-12);
@@ -55,10 +57,10 @@ fn dzd_separates_qzs_and_damped_qzs_on_the_demo_farm_track() {
         let d = c.get("damped-qzs", *m).unwrap();
         eprintln!(
             "{m} kg: qzs D_zd {:.2} ({} impacts, peak {:.2}), damped-qzs D_zd {:.2} ({} impacts)",
-            q.iso2631_5.dzd,
+            q.iso2631_5.as_ref().unwrap().dzd,
             q.endstop_impacts,
-            q.iso2631_5.dose.peak_max,
-            d.iso2631_5.dzd,
+            q.iso2631_5.as_ref().unwrap().dose.peak_max,
+            d.iso2631_5.as_ref().unwrap().dzd,
             d.endstop_impacts
         );
         assert!(
@@ -68,10 +70,10 @@ fn dzd_separates_qzs_and_damped_qzs_on_the_demo_farm_track() {
         assert_eq!(d.endstop_impacts, 0, "{m} kg");
         // the separation: at least 15 % higher daily dose with impacts
         assert!(
-            q.iso2631_5.dzd > 1.15 * d.iso2631_5.dzd,
+            q.iso2631_5.as_ref().unwrap().dzd > 1.15 * d.iso2631_5.as_ref().unwrap().dzd,
             "{m} kg: {} vs {}",
-            q.iso2631_5.dzd,
-            d.iso2631_5.dzd
+            q.iso2631_5.as_ref().unwrap().dzd,
+            d.iso2631_5.as_ref().unwrap().dzd
         );
     }
 }
@@ -99,18 +101,20 @@ fn verdict_lists_the_options_at_or_above_the_threshold() {
             shocks: Some(heavy),
             ..AnalysisOptions::default()
         },
+        baseline: None,
+        curves: false,
     };
     let c = compare_source(&mut src, &opts, None).unwrap();
     let v = ShockVerdict::of_results(&c.results, heavy);
     for r in &c.results {
         let listed = v.ruled_out.iter().any(|x| x.seat == r.seat);
-        assert_eq!(listed, r.iso2631_5.r_factor >= R_RULE_OUT, "{}", r.seat);
-        assert_eq!(r.iso2631_5.ruled_out, listed);
+        assert_eq!(listed, r.iso2631_5.as_ref().unwrap().r_factor >= R_RULE_OUT, "{}", r.seat);
+        assert_eq!(r.iso2631_5.as_ref().unwrap().ruled_out, listed);
     }
     assert_eq!(c.shocks.scenario, heavy);
     assert!(c.shocks.criterion.contains("R >= 1.2"));
     // negative control: a threshold test that can fail
-    assert!(c.results.iter().any(|r| r.iso2631_5.r_factor > 0.0));
+    assert!(c.results.iter().any(|r| r.iso2631_5.as_ref().unwrap().r_factor > 0.0));
     // Formula (5) of the fleet day equals the sum of sixth powers by hand
     let a = Condition {
         dz: 10.0,

@@ -1,11 +1,12 @@
 //! `wbv analyze`: ISO 2631-1 evaluation of one acceleration log.
 
+use super::common::cli_error;
 use super::common::{emit, progress_bar, with_progress, Format};
 use anyhow::Context;
 use std::path::PathBuf;
 use wbv::analysis::{analyze_source_threaded, AnalysisOptions, Method};
 use wbv::metrics::RunningMethod;
-use wbv::signal::{ColumnSpec, CsvOptions, CsvSource, Units};
+use wbv::signal::{ColumnSpec, CsvOptions, CsvSource, Delimiter, TimeUnit, Units};
 use wbv::weighting::Weighting;
 
 /// Flags that say how to read a log (shared by `analyze`, `daily`, `compare`).
@@ -32,24 +33,69 @@ pub struct ReadArgs {
     /// Units of the axis columns: m/s2, g (9.80665 m/s^2) or mm/s2 (default: from the header, else m/s2).
     #[arg(long, value_name = "UNITS")]
     pub units: Option<Units>,
-    /// Interpolate irregular time stamps onto a uniform grid (at --rate, or the mean rate).
+    /// Interpolate irregular time stamps onto a uniform grid (at --rate, or the mean rate); every gap filled is listed in the notes.
     #[arg(long)]
     pub resample: bool,
+    /// Column delimiter: comma, semicolon, tab, pipe or whitespace (default: detected).
+    #[arg(long, value_name = "DELIM")]
+    pub delimiter: Option<Delimiter>,
+    /// Units of a numeric time column: s, ms, us, ns (default: from the header, else s).
+    #[arg(long, value_name = "UNITS")]
+    pub time_units: Option<TimeUnit>,
+    /// Skip the check of the units against gravity (mean |a| of about 1 g).
+    #[arg(long)]
+    pub no_unit_check: bool,
+    /// Plausibility bound of |acceleration| with its unit, e.g. 50g or 500m/s2 (default 50g); a sample beyond it is an error.
+    #[arg(long, value_name = "ACCEL")]
+    pub max_accel: Option<String>,
 }
 
 impl ReadArgs {
     /// Library options for the CSV reader.
-    pub fn csv_options(&self) -> CsvOptions {
-        CsvOptions {
+    pub fn csv_options(&self) -> anyhow::Result<CsvOptions> {
+        let max_accel_m_s2 = match &self.max_accel {
+            None => None,
+            Some(s) => Some(parse_accel(s)?),
+        };
+        Ok(CsvOptions {
             rate: self.rate,
             axes: [self.x.clone(), self.y.clone(), self.z.clone()],
             units: self.units,
             time_column: self.time.clone(),
+            time_units: self.time_units,
             ignore_time: self.no_time,
+            delimiter: self.delimiter,
             resample: self.resample,
+            no_unit_check: self.no_unit_check,
+            max_accel_m_s2,
             block_len: None,
-        }
+        })
     }
+}
+
+/// `50g`, `490m/s2`, `490 m/s^2`: an acceleration with its unit, in m/s^2.
+fn parse_accel(s: &str) -> anyhow::Result<f64> {
+    let t = s.trim().replace(',', ".");
+    let split = t
+        .find(|c: char| {
+            !(c.is_ascii_digit() || c == '.' || c == 'e' || c == 'E' || c == '+' || c == '-')
+        })
+        .unwrap_or(t.len());
+    let (num, unit) = t.split_at(split);
+    let v: f64 = num
+        .parse()
+        .ok()
+        .filter(|v: &f64| v.is_finite() && *v > 0.0)
+        .with_context(|| {
+            format!("--max-accel `{s}`: expected a positive number with a unit, e.g. 50g")
+        })?;
+    if unit.trim().is_empty() {
+        anyhow::bail!("--max-accel `{s}`: give the unit, e.g. {v}g or {v}m/s2");
+    }
+    let u: Units = unit
+        .parse()
+        .with_context(|| format!("in --max-accel `{s}`"))?;
+    Ok(v * u.to_m_s2())
 }
 
 /// Flags of the evaluation itself (shared by `analyze`, `daily`, `compare`).
@@ -134,17 +180,21 @@ pub fn parse_axis_map(s: &str, flag: &str) -> anyhow::Result<Vec<(usize, String)
   wbv analyze log.csv --rate 1000 --z acc_z --units g --exposure-time 5.5h --format json -o report.json
   wbv analyze seatpad.csv --z -4 --weighting z=wk --spectrum
   wbv analyze irregular.csv --resample --rate 500 --method fft
+  wbv analyze a.csv b.txt logs/ --rate 500 --format json    (one result per file, in parallel)
+  cat log.txt | wbv analyze - --rate 500
+  wbv analyze field.csv --units g --exposure-time 4h --report field-report/   (HTML + PDF)
   wbv analyze quad-bike.csv --shocks --sex female --start-age 25 --years 30 --days-per-year 200
   wbv analyze ferry.csv --msdv --exposure-time 2h
   wbv analyze seat.csv --comfort --comfort-with seat-back=back.csv --comfort-with feet=floor.csv")]
 pub struct Args {
-    /// CSV log: header row, optional time column (s), axis columns.
-    pub input: PathBuf,
+    /// Text logs (or directories of them, or `-` for stdin): optional header row, optional time column, axis columns.
+    #[arg(required = true, num_args = 1..)]
+    pub input: Vec<PathBuf>,
     #[command(flatten)]
     pub read: ReadArgs,
     #[command(flatten)]
     pub eval: EvalArgs,
-    /// Daily exposure duration: 8h, 2.5h, 150min or seconds.
+    /// Daily exposure duration with its unit: 8h, 2.5h, 6,5h, 150min, 28800s, 6:30 (a bare number is refused).
     #[arg(long, value_name = "DURATION", default_value = "8h")]
     pub exposure_time: String,
     /// Also compute the 1/3-octave band spectrum 0.5-80 Hz (unweighted and weighted).
@@ -172,6 +222,9 @@ pub struct Args {
     /// Write the report to PATH (atomically) instead of stdout.
     #[arg(short, long, value_name = "PATH")]
     pub output: Option<PathBuf>,
+    /// Also write the assessment report of this log (HTML, PDF, JSON, CSV; as `wbv assess`) into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub report: Option<PathBuf>,
 }
 
 /// ISO 2631-5:2018 flags (`--shocks` and its Annex C scenario).
@@ -207,9 +260,19 @@ impl ShockArgs {
     }
 }
 
-/// Open a log with the reader flags.
+/// Open a log with the reader flags; `-` reads standard input.
 pub fn open_log(path: &std::path::Path, read: &ReadArgs) -> anyhow::Result<CsvSource> {
-    CsvSource::open(path, &read.csv_options()).map_err(anyhow::Error::from)
+    let opts = read.csv_options()?;
+    let r = if path.as_os_str() == "-" {
+        CsvSource::from_reader(
+            std::path::Path::new("<stdin>"),
+            Box::new(std::io::stdin()),
+            &opts,
+        )
+    } else {
+        CsvSource::open(path, &opts)
+    };
+    r.map_err(cli_error)
 }
 
 /// Analyse one log path with the given flags (shared with `daily`).
@@ -220,8 +283,10 @@ pub fn analyze_path(
 ) -> anyhow::Result<wbv::analysis::Analysis> {
     let mut src = open_log(path, read)?;
     let pb = progress_bar(None, &path.display().to_string());
-    let mut a = with_progress(&pb, |cb| analyze_source_threaded(&mut src, opts, Some(cb)))?;
+    let mut a = with_progress(&pb, |cb| analyze_source_threaded(&mut src, opts, Some(cb)))
+        .map_err(cli_error)?;
     a.input.notes.extend(src.reading_notes());
+    a.input.columns = src.columns();
     Ok(a)
 }
 
@@ -235,36 +300,104 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(p) = args.comfort {
         comfort_weightings(&mut opts, p, args.eval.weighting.is_some())?;
     }
-    let mut a = analyze_path(&args.input, &args.read, &opts)?;
-    if let (Some(p), false) = (args.comfort, args.comfort_with.is_empty()) {
-        let mut points = vec![(p, comfort_aw(&a))];
-        for spec in &args.comfort_with {
-            let (name, file) = spec
-                .split_once('=')
-                .with_context(|| format!("--comfort-with: expected POINT=FILE, got `{spec}`"))?;
-            let point: wbv::metrics::comfort::Point = name.parse()?;
-            let mut o = args.eval.options(exposure_s)?;
-            o.weightings = point.weightings();
-            let other = analyze_path(std::path::Path::new(file), &args.read, &o)
-                .with_context(|| format!("--comfort-with {spec}"))?;
-            points.push((point, comfort_aw(&other)));
-        }
-        a.comfort = Some(wbv::metrics::comfort::Comfort::from_points(&points));
-    }
-    if let Some(p) = args.comfort {
-        if p.weightings() != AnalysisOptions::default().weightings {
-            a.input.notes.push(format!(
-                "log weighted as the {} comfort point (ISO 2631-1 8.2.2.2); the A(8)/VDV health values assume a seat surface or floor",
-                p.name()
-            ));
-        }
-    }
-    let text = match args.format {
-        Format::Table => wbv::report::analysis_table(&a),
-        Format::Json => wbv::report::to_json(&a)?,
-        Format::Csv => wbv::report::analysis_csv(&a),
+    let render = |a: &wbv::analysis::Analysis| -> anyhow::Result<String> {
+        Ok(match args.format {
+            Format::Table => wbv::report::analysis_table(a),
+            Format::Json => wbv::report::to_json(a)?,
+            Format::Csv => wbv::report::analysis_csv(a)?,
+        })
     };
-    emit(args.output.as_deref(), &text)
+    let single = args.input.len() == 1 && !args.input[0].is_dir();
+    if let Some(dir) = &args.report {
+        if !single || args.input[0].as_os_str() == "-" {
+            anyhow::bail!("--report takes one log file (for several operations use `wbv daily ... --report` or `wbv assess`)");
+        }
+        let input = &args.input[0];
+        let spec = wbv::assess::file::OperationSpec::log(
+            &input.display().to_string(),
+            input,
+            args.read.csv_options()?,
+            exposure_s,
+        );
+        super::assess::quick_report(dir, vec![spec], &args.eval, "wbv analyze")?;
+    }
+    if single {
+        let mut a = analyze_path(&args.input[0], &args.read, &opts)?;
+        comfort_points(&mut a, &args, exposure_s)?;
+        comfort_note(&mut a, args.comfort);
+        return emit(args.output.as_deref(), &render(&a)?);
+    }
+    if !args.comfort_with.is_empty() {
+        anyhow::bail!("--comfort-with takes one log (the --comfort point's)");
+    }
+    let mut paths = Vec::new();
+    for p in &args.input {
+        if p.as_os_str() == "-" {
+            anyhow::bail!("`-` (stdin) can only be analysed on its own");
+        }
+        if p.is_dir() {
+            let found = wbv::signal::log_files_in(p).map_err(cli_error)?;
+            if found.is_empty() {
+                anyhow::bail!(
+                    "{}: no log files (*.csv, *.txt, *.tsv, *.dat, *.log)",
+                    p.display()
+                );
+            }
+            paths.extend(found);
+        } else {
+            paths.push(p.clone());
+        }
+    }
+    let csv = args.read.csv_options()?;
+    let mut results = wbv::analysis::analyze_logs(&paths, &csv, &opts);
+    for a in results.iter_mut().flatten() {
+        comfort_note(a, args.comfort);
+    }
+    let failed = results.iter().filter(|r| r.is_err()).count();
+    let text = match args.format {
+        Format::Json => {
+            let items: Vec<serde_json::Value> = paths
+                .iter()
+                .zip(&results)
+                .map(|(p, r)| match r {
+                    Ok(a) => serde_json::to_value(a).map_err(anyhow::Error::from),
+                    Err(e) => Ok(serde_json::json!({
+                        "input": {"path": p.display().to_string()},
+                        "error": e.render(&super::common::cli_fix),
+                    })),
+                })
+                .collect::<anyhow::Result<_>>()?;
+            serde_json::to_string_pretty(&items)? + "\n"
+        }
+        Format::Table | Format::Csv => {
+            let mut out = String::new();
+            for (p, r) in paths.iter().zip(&results) {
+                if args.format == Format::Csv {
+                    out.push_str(&format!("# file: {}\n", p.display()));
+                } else {
+                    out.push_str(&format!("== {}\n", p.display()));
+                }
+                match r {
+                    Ok(a) => out.push_str(&render(a)?),
+                    Err(e) => out.push_str(&format!(
+                        "{}error: {}\n",
+                        if args.format == Format::Csv { "# " } else { "" },
+                        e.render(&super::common::cli_fix)
+                    )),
+                }
+                out.push('\n');
+            }
+            out
+        }
+    };
+    emit(args.output.as_deref(), &text)?;
+    if failed > 0 {
+        anyhow::bail!(
+            "{failed} of {} logs failed (reported in place)",
+            paths.len()
+        );
+    }
+    Ok(())
 }
 
 /// The point's weightings for `--comfort` (an explicit `--weighting` must agree).
@@ -290,4 +423,44 @@ fn comfort_weightings(
 /// Weighted r.m.s. per axis of an analysis (for a comfort point).
 fn comfort_aw(a: &wbv::analysis::Analysis) -> [Option<f64>; 3] {
     wbv::signal::Axis::ALL.map(|ax| a.axis(ax).map(|r| r.metrics.aw))
+}
+
+/// `--comfort-with`: the other points' logs, then the overall value (8.2.3).
+fn comfort_points(
+    a: &mut wbv::analysis::Analysis,
+    args: &Args,
+    exposure_s: f64,
+) -> anyhow::Result<()> {
+    let Some(p) = args.comfort else {
+        return Ok(());
+    };
+    if args.comfort_with.is_empty() {
+        return Ok(());
+    }
+    let mut points = vec![(p, comfort_aw(a))];
+    for spec in &args.comfort_with {
+        let (name, file) = spec
+            .split_once('=')
+            .with_context(|| format!("--comfort-with: expected POINT=FILE, got `{spec}`"))?;
+        let point: wbv::metrics::comfort::Point = name.parse()?;
+        let mut o = args.eval.options(exposure_s)?;
+        o.weightings = point.weightings();
+        let other = analyze_path(std::path::Path::new(file), &args.read, &o)
+            .with_context(|| format!("--comfort-with {spec}"))?;
+        points.push((point, comfort_aw(&other)));
+    }
+    a.comfort = Some(wbv::metrics::comfort::Comfort::from_points(&points));
+    Ok(())
+}
+
+/// The note that a log weighted as a comfort point is not a health value.
+fn comfort_note(a: &mut wbv::analysis::Analysis, point: Option<wbv::metrics::comfort::Point>) {
+    if let Some(p) = point {
+        if p.weightings() != AnalysisOptions::default().weightings {
+            a.input.notes.push(format!(
+                "log weighted as the {} comfort point (ISO 2631-1 8.2.2.2); the A(8)/VDV health values assume a seat surface or floor",
+                p.name()
+            ));
+        }
+    }
 }

@@ -2,9 +2,12 @@
 //! the typed results (`axes.z.iso2631_5`, `exposure.iso2631_5`,
 //! `axes.z.msdv`, `comfort`).
 
+use super::schema::{AxisRow, Cell, Column};
 use crate::analysis::{Analysis, Axis};
-use crate::compare::{Comparison, SeatShock};
+use crate::compare::{Comparison, SeatResult, SeatShock};
+use crate::fleet::{OperatorResult, OptionDay, OptionSummary};
 use crate::metrics::iso2631_5::{ShockDose, ShockExposure};
+use crate::metrics::msdv::Msdv;
 use std::fmt::Write as _;
 
 /// Table lines for `wbv analyze --shocks/--msdv/--comfort` (nothing when
@@ -91,89 +94,167 @@ fn shock_dose_lines(d: &ShockDose, e: Option<&ShockExposure>, s: &mut String) {
     }
 }
 
-/// Extra CSV header columns (appended when any extra was computed).
-pub fn csv_header(a: &Analysis) -> String {
-    let mut h = String::new();
+/// The ISO 2631-5 dose of an axis row (z only).
+fn row_dose<'r>(r: &'r AxisRow<'_>) -> Option<&'r ShockDose> {
+    r.result.and_then(|x| x.iso2631_5.as_ref())
+}
+
+/// The daily ISO 2631-5 values of the daily row (axis rows: none).
+fn row_day<'r>(r: &'r AxisRow<'_>) -> Option<&'r ShockExposure> {
+    r.axis.is_none().then_some(r.exposure.iso2631_5.as_ref()).flatten()
+}
+
+fn row_msdv<'r>(r: &'r AxisRow<'_>) -> Option<&'r Msdv> {
+    r.result.and_then(|x| x.msdv.as_ref())
+}
+
+fn regime(d: &ShockDose) -> Cell {
+    Cell::Enum {
+        key: d.regime.key().into(),
+        label: d.regime.key().into(),
+    }
+}
+
+/// Columns of `wbv analyze` added by `--shocks`, `--msdv` and `--comfort`
+/// (only those computed): per-record values on the z row, daily ones on the
+/// daily row.
+pub fn axis_columns<'a>(a: &Analysis) -> Vec<Column<AxisRow<'a>>> {
     let z = a.axis(Axis::Z);
+    let mut v = Vec::new();
     if z.is_some_and(|r| r.iso2631_5.is_some()) {
-        h.push_str(
-            ",dz,peaks,peak_max,seat_peak,applicable,regime,dzd,sd_mpa,r_factor,probability",
-        );
+        v.extend([
+            Column::new("dz", "D_z", "m/s^2", |r: &AxisRow<'_>| {
+                Cell::opt(row_dose(r).map(|d| d.dz), 2)
+            }),
+            Column::new("peaks", "peaks", "", |r: &AxisRow<'_>| {
+                row_dose(r).map_or(Cell::Missing("-"), |d| Cell::Int(d.peaks))
+            }),
+            Column::new("peak_max", "A_z max", "m/s^2", |r: &AxisRow<'_>| {
+                Cell::opt(row_dose(r).map(|d| d.peak_max), 2)
+            }),
+            Column::new("seat_peak", "seat peak", "m/s^2", |r: &AxisRow<'_>| {
+                Cell::opt(row_dose(r).map(|d| d.seat_peak), 2)
+            }),
+            Column::new("applicable", "Clause 5", "", |r: &AxisRow<'_>| {
+                row_dose(r).map_or(Cell::Missing("-"), |d| Cell::Flag(d.applicable))
+            }),
+            Column::new("regime", "regime", "", |r: &AxisRow<'_>| {
+                row_dose(r).map_or(Cell::Missing("-"), regime)
+            }),
+            Column::new("dzd", "D_zd", "m/s^2", |r: &AxisRow<'_>| {
+                Cell::opt(row_day(r).map(|e| e.dzd), 2)
+            }),
+            Column::new("sd_mpa", "S_d", "MPa", |r: &AxisRow<'_>| {
+                Cell::opt(row_day(r).map(|e| e.sd_mpa), 3)
+            }),
+            Column::new("r_factor", "R", "", |r: &AxisRow<'_>| {
+                Cell::opt(row_day(r).map(|e| e.r_factor), 3)
+            }),
+            Column::new("probability", "P", "", |r: &AxisRow<'_>| {
+                Cell::opt(row_day(r).map(|e| e.probability), 3)
+            }),
+        ]);
     }
     if z.is_some_and(|r| r.msdv.is_some()) {
-        h.push_str(",msdv,msdv_exposure,illness_percent");
+        v.extend([
+            Column::new("msdv", "MSDV_z", "m/s^1.5", |r: &AxisRow<'_>| {
+                Cell::opt(row_msdv(r).map(|m| m.msdv), 3)
+            }),
+            Column::new("msdv_exposure", "MSDV exp", "m/s^1.5", |r: &AxisRow<'_>| {
+                Cell::opt(row_msdv(r).map(|m| m.msdv_exposure), 3)
+            }),
+            Column::new("illness_percent", "vomit", "%", |r: &AxisRow<'_>| {
+                Cell::opt(row_msdv(r).map(|m| m.illness_percent), 1)
+            }),
+        ]);
     }
     if a.comfort.is_some() {
-        h.push_str(",comfort_av,comfort_reaction");
+        v.extend([
+            Column::new("comfort_av", "comfort a_v", "m/s^2", |r: &AxisRow<'_>| {
+                Cell::opt(r.axis.is_none().then_some(r.comfort.map(|c| c.overall)).flatten(), 4)
+            }),
+            Column::new("comfort_reaction", "reaction", "", |r: &AxisRow<'_>| {
+                match (r.axis, r.comfort) {
+                    (None, Some(c)) => Cell::Text(c.reaction.clone()),
+                    _ => Cell::Missing("-"),
+                }
+            }),
+        ]);
     }
-    h
+    v
 }
 
-/// Extra CSV cells of one row: `axis` = Some(axis) for an axis row, None for
-/// the daily row (per-record values on the z row, daily ones on the daily row).
-pub fn csv_cells(a: &Analysis, axis: Option<Axis>) -> String {
-    let mut c = String::new();
-    let zr = a.axis(Axis::Z);
-    let is_z = axis == Some(Axis::Z);
-    if let Some(d) = zr.and_then(|r| r.iso2631_5.as_ref()) {
-        if is_z {
-            let _ = write!(
-                c,
-                ",{},{},{},{},{},{}",
-                d.dz,
-                d.peaks,
-                d.peak_max,
-                d.seat_peak,
-                d.applicable,
-                d.regime.key()
-            );
-        } else {
-            c.push_str(",,,,,,");
-        }
-        match (axis, a.exposure.iso2631_5.as_ref()) {
-            (None, Some(e)) => {
-                let _ = write!(
-                    c,
-                    ",{},{},{},{}",
-                    e.dzd, e.sd_mpa, e.r_factor, e.probability
-                );
-            }
-            _ => c.push_str(",,,,"),
-        }
+/// ISO 2631-5 columns of the seat results (`wbv compare`, fleet tasks).
+pub fn seat_columns() -> Vec<Column<SeatResult>> {
+    fn num(r: &SeatResult, f: fn(&SeatShock) -> f64, p: usize) -> Cell {
+        Cell::opt(r.iso2631_5.as_ref().map(f), p)
     }
-    if let Some(m) = zr.and_then(|r| r.msdv.as_ref()) {
-        if is_z {
-            let _ = write!(c, ",{},{},{}", m.msdv, m.msdv_exposure, m.illness_percent);
-        } else {
-            c.push_str(",,,");
-        }
+    fn cell(r: &SeatResult, f: fn(&SeatShock) -> Cell) -> Cell {
+        r.iso2631_5.as_ref().map_or(Cell::Missing("-"), f)
     }
-    if let Some(cm) = &a.comfort {
-        if axis.is_none() {
-            let _ = write!(c, ",{},{}", cm.overall, super::csv_field(&cm.reaction));
-        } else {
-            c.push_str(",,");
-        }
-    }
-    c
+    vec![
+        Column::new("dz", "D_z", "m/s^2", |r| num(r, |x| x.dose.dz, 2)),
+        Column::new("peaks", "peaks", "", |r| {
+            cell(r, |x| Cell::Int(x.dose.peaks))
+        }),
+        Column::new("peak_max", "A_z max", "m/s^2", |r| {
+            num(r, |x| x.dose.peak_max, 2)
+        }),
+        Column::new("applicable", "Clause 5", "", |r| {
+            cell(r, |x| Cell::Flag(x.dose.applicable))
+        }),
+        Column::new("regime", "regime", "", |r| cell(r, |x| regime(&x.dose))),
+        Column::new("dzd", "D_zd", "m/s^2", |r| num(r, |x| x.dzd, 2)),
+        Column::new("sd_mpa", "S_d", "MPa", |r| num(r, |x| x.sd_mpa, 3)),
+        Column::new("r_factor", "R", "", |r| num(r, |x| x.r_factor, 2)),
+        Column::new("probability", "P", "", |r| num(r, |x| x.probability, 3)),
+        Column::new("ruled_out", "shocks out", "", |r| {
+            cell(r, |x| Cell::Flag(x.ruled_out))
+        }),
+    ]
 }
 
-/// CSV cells of a seat result (`dz,...,ruled_out`, no leading comma).
-pub fn seat_csv_cells(x: &SeatShock) -> String {
-    let d = &x.dose;
-    format!(
-        "{},{},{},{},{},{},{},{},{},{}",
-        d.dz,
-        d.peaks,
-        d.peak_max,
-        d.applicable,
-        d.regime.key(),
-        x.dzd,
-        x.sd_mpa,
-        x.r_factor,
-        x.probability,
-        x.ruled_out
-    )
+/// ISO 2631-5 columns of the fleet operators (the shift's tasks combined by
+/// Formula (5)).
+pub fn fleet_day_columns<'a>() -> Vec<Column<(&'a OperatorResult, &'a OptionDay)>> {
+    fn num(d: &OptionDay, f: fn(&ShockExposure) -> f64, p: usize) -> Cell {
+        Cell::opt(d.iso2631_5.as_ref().map(f), p)
+    }
+    vec![
+        Column::new("dzd", "D_zd", "m/s^2", |r| num(r.1, |x| x.dzd, 2)),
+        Column::new("sd_mpa", "S_d", "MPa", |r| num(r.1, |x| x.sd_mpa, 3)),
+        Column::new("r_factor", "R", "", |r| num(r.1, |x| x.r_factor, 2)),
+        Column::new("probability", "P", "", |r| num(r.1, |x| x.probability, 3)),
+        Column::new("iso2631_5_applicable", "Clause 5", "", |r| {
+            r.1.iso2631_5
+                .as_ref()
+                .map_or(Cell::Missing("-"), |x| Cell::Flag(x.applicable))
+        }),
+        Column::new("ruled_out_by_shocks", "shocks out", "", |r| {
+            Cell::Flag(r.1.ruled_out_by_shocks)
+        }),
+    ]
+}
+
+/// ISO 2631-5 columns of the fleet summary.
+pub fn fleet_summary_columns() -> Vec<Column<OptionSummary>> {
+    vec![
+        Column::new("mean_dzd", "mean D_zd", "m/s^2", |r| Cell::opt(r.mean_dzd, 2)),
+        Column::new("max_dzd", "max D_zd", "m/s^2", |r| Cell::opt(r.max_dzd, 2)),
+        Column::new("ruled_out_by_shocks", "shocks out", "", |r| {
+            Cell::Int(r.ruled_out_by_shocks as u64)
+        }),
+    ]
+}
+
+/// The legend of the fleet's ISO 2631-5 columns.
+pub fn fleet_legend(s: &mut String) {
+    let _ = writeln!(
+        s,
+        "shocks (ISO 2631-5:2018, seat top, tasks combined by Formula (5)): D_zd m/s^2, S_d MPa, R factor; ruled out when R >= {} (ISO 2631-5:2004 Annex C high probability); Clause 5 no = {}",
+        crate::metrics::iso2631_5::R_RULE_OUT,
+        crate::metrics::iso2631_5::INDICATIVE
+    );
 }
 
 /// The lines saying which options the shocks rule out.
@@ -181,10 +262,12 @@ pub fn compare_verdict(c: &Comparison, s: &mut String) {
     let v = &c.shocks;
     let _ = writeln!(
         s,
-        "shocks (ISO 2631-5:2018, seat top): D_zd daily dose m/s^2, S_d MPa, R factor; * = {}",
+        "shocks (ISO 2631-5:2018, seat top): D_zd daily dose m/s^2, S_d MPa, R factor; Clause 5 no = {}",
         crate::metrics::iso2631_5::INDICATIVE
     );
-    if v.ruled_out.is_empty() {
+    if let Some(n) = &v.not_evaluated {
+        let _ = writeln!(s, "shocks: {n}");
+    } else if v.ruled_out.is_empty() {
         let _ = writeln!(s, "shocks rule out no option; criterion: {}", v.criterion);
     }
     for r in &v.ruled_out {
