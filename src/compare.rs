@@ -19,9 +19,7 @@
 use crate::analysis::{Analysis, AnalysisOptions, AnalysisSink, Axis, AxisResult, InputInfo};
 use crate::error::{Error, Result};
 use crate::exposure::{Status, TimeTo};
-use crate::metrics::iso2631_5::{
-    AnnexC, ShockDose, ShockExposure, MIN_SAMPLE_RATE_HZ, R_RULE_OUT,
-};
+use crate::metrics::iso2631_5::{AnnexC, ShockDose, ShockExposure, MIN_SAMPLE_RATE_HZ, R_RULE_OUT};
 use crate::seat::{Preload, SeatModel};
 use crate::signal::{Block, Source};
 use crate::sim::{transmissibility, Curve, Method as SweepMethod, SeatSim, TABLE_A1_FREQS_HZ};

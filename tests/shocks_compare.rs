@@ -108,13 +108,21 @@ fn verdict_lists_the_options_at_or_above_the_threshold() {
     let v = ShockVerdict::of_results(&c.results, heavy);
     for r in &c.results {
         let listed = v.ruled_out.iter().any(|x| x.seat == r.seat);
-        assert_eq!(listed, r.iso2631_5.as_ref().unwrap().r_factor >= R_RULE_OUT, "{}", r.seat);
+        assert_eq!(
+            listed,
+            r.iso2631_5.as_ref().unwrap().r_factor >= R_RULE_OUT,
+            "{}",
+            r.seat
+        );
         assert_eq!(r.iso2631_5.as_ref().unwrap().ruled_out, listed);
     }
     assert_eq!(c.shocks.scenario, heavy);
     assert!(c.shocks.criterion.contains("R >= 1.2"));
     // negative control: a threshold test that can fail
-    assert!(c.results.iter().any(|r| r.iso2631_5.as_ref().unwrap().r_factor > 0.0));
+    assert!(c
+        .results
+        .iter()
+        .any(|r| r.iso2631_5.as_ref().unwrap().r_factor > 0.0));
     // Formula (5) of the fleet day equals the sum of sixth powers by hand
     let a = Condition {
         dz: 10.0,
@@ -128,4 +136,37 @@ fn verdict_lists_the_options_at_or_above_the_threshold() {
     };
     let by_hand = (1e6 * 120.0 + 15625.0 * 360.0f64).powf(1.0 / 6.0);
     assert!((combine_daily(&[a, b]) - by_hand).abs() < 1e-9);
+}
+
+#[test]
+fn below_160_hz_the_seat_results_say_iso2631_5_was_not_evaluated() {
+    // Clause 5.1.3 conditions up to 80 Hz: at 100 Hz (FFT weighting) the
+    // comparison runs, every seat result has iso2631_5 = null and the verdict
+    // says why; at 500 Hz (control) the same comparison has every dose.
+    let spec = terrain_spec("farm-track", Some(15.0)).unwrap();
+    let run = |fs: f64| {
+        let mut src = cab_source(&spec, &Vehicle::default_tractor(), 30.0, fs, 1).unwrap();
+        let opts = CompareOptions {
+            seats: vec![SeatModel::preset("qzs").unwrap()],
+            masses: vec![81.9],
+            preload: Preload::Tuned,
+            analysis: AnalysisOptions {
+                method: wbv::analysis::Method::Fft,
+                ..AnalysisOptions::default()
+            },
+            baseline: None,
+            curves: false,
+        };
+        compare_source(&mut src, &opts, None).unwrap()
+    };
+    let low = run(100.0);
+    assert!(low.results.iter().all(|r| r.iso2631_5.is_none()));
+    let why = low.shocks.not_evaluated.as_deref().unwrap();
+    assert!(why.contains("160"), "{why}");
+    assert!(wbv::report::compare::compare_table(&low).contains(why));
+    let json = serde_json::to_value(&low).unwrap();
+    assert!(json["results"][0]["iso2631_5"].is_null());
+    let ok = run(500.0);
+    assert!(ok.results.iter().all(|r| r.iso2631_5.is_some()));
+    assert!(ok.shocks.not_evaluated.is_none());
 }

@@ -12,9 +12,9 @@
 
 use crate::analysis::{Analysis, AxisResult};
 use crate::compare::SeatResult;
-use crate::metrics::comfort::Comfort;
 use crate::exposure::{Daily, Exposure, HealthZone, OperationShare, Status};
 use crate::fleet::{FleetResult, OperatorResult, OptionDay, OptionSummary};
+use crate::metrics::comfort::Comfort;
 use crate::signal::Axis;
 use crate::sim::{Curve, Point};
 

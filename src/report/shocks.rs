@@ -101,7 +101,10 @@ fn row_dose<'r>(r: &'r AxisRow<'_>) -> Option<&'r ShockDose> {
 
 /// The daily ISO 2631-5 values of the daily row (axis rows: none).
 fn row_day<'r>(r: &'r AxisRow<'_>) -> Option<&'r ShockExposure> {
-    r.axis.is_none().then_some(r.exposure.iso2631_5.as_ref()).flatten()
+    r.axis
+        .is_none()
+        .then_some(r.exposure.iso2631_5.as_ref())
+        .flatten()
 }
 
 fn row_msdv<'r>(r: &'r AxisRow<'_>) -> Option<&'r Msdv> {
@@ -171,14 +174,23 @@ pub fn axis_columns<'a>(a: &Analysis) -> Vec<Column<AxisRow<'a>>> {
     if a.comfort.is_some() {
         v.extend([
             Column::new("comfort_av", "comfort a_v", "m/s^2", |r: &AxisRow<'_>| {
-                Cell::opt(r.axis.is_none().then_some(r.comfort.map(|c| c.overall)).flatten(), 4)
+                Cell::opt(
+                    r.axis
+                        .is_none()
+                        .then_some(r.comfort.map(|c| c.overall))
+                        .flatten(),
+                    4,
+                )
             }),
-            Column::new("comfort_reaction", "reaction", "", |r: &AxisRow<'_>| {
-                match (r.axis, r.comfort) {
+            Column::new(
+                "comfort_reaction",
+                "reaction",
+                "",
+                |r: &AxisRow<'_>| match (r.axis, r.comfort) {
                     (None, Some(c)) => Cell::Text(c.reaction.clone()),
                     _ => Cell::Missing("-"),
-                }
-            }),
+                },
+            ),
         ]);
     }
     v
@@ -239,7 +251,9 @@ pub fn fleet_day_columns<'a>() -> Vec<Column<(&'a OperatorResult, &'a OptionDay)
 /// ISO 2631-5 columns of the fleet summary.
 pub fn fleet_summary_columns() -> Vec<Column<OptionSummary>> {
     vec![
-        Column::new("mean_dzd", "mean D_zd", "m/s^2", |r| Cell::opt(r.mean_dzd, 2)),
+        Column::new("mean_dzd", "mean D_zd", "m/s^2", |r| {
+            Cell::opt(r.mean_dzd, 2)
+        }),
         Column::new("max_dzd", "max D_zd", "m/s^2", |r| Cell::opt(r.max_dzd, 2)),
         Column::new("ruled_out_by_shocks", "shocks out", "", |r| {
             Cell::Int(r.ruled_out_by_shocks as u64)
