@@ -19,6 +19,7 @@
 use crate::analysis::{Analysis, AnalysisOptions, AnalysisSink, Axis, AxisResult, InputInfo};
 use crate::error::{Error, Result};
 use crate::exposure::{Status, TimeTo};
+use crate::metrics::iso2631_5::{AnnexC, ShockDose, ShockExposure, MIN_SAMPLE_RATE_HZ, R_RULE_OUT};
 use crate::seat::{Preload, SeatModel};
 use crate::signal::{Block, Source};
 use crate::sim::{transmissibility, Curve, Method as SweepMethod, SeatSim, TABLE_A1_FREQS_HZ};
@@ -422,9 +423,112 @@ pub struct SeatResult {
     pub change_vs_stock: Option<Change>,
     /// True when x or y sets the daily A(8): a vertical cushion cannot lower it.
     pub horizontal_dominates: bool,
+    /// ISO 2631-5:2018 of the seat top (always computed when the sample
+    /// rate allows, fs > 160 Hz; else null): Clause 5 dose, daily dose and
+    /// Annex C, with `applicable`.
+    pub iso2631_5: Option<SeatShock>,
     /// The full seat-top analysis (exposure details).
     pub analysis: Analysis,
     pub notes: Vec<Note>,
+}
+
+/// ISO 2631-5:2018 of one seat option at one mass.
+#[derive(Debug, Clone, Serialize)]
+pub struct SeatShock {
+    /// Clause 5 dose over the record (`dz`, `peaks`, `peak_max`,
+    /// `seat_peak`, `applicable`, `regime`, `note`, `duration_s`).
+    #[serde(flatten)]
+    pub dose: ShockDose,
+    /// Daily dose D_zd for the exposure time (Formula (4)), m/s^2.
+    pub dzd: f64,
+    /// Daily compressive stress S_d (Annex C, C.1), MPa.
+    pub sd_mpa: f64,
+    /// R factor (C.3) for the scenario of [`Comparison::shocks`].
+    pub r_factor: f64,
+    /// Probability of an adverse health effect (C.5), 0-1.
+    pub probability: f64,
+    /// `r_factor >= R_RULE_OUT`: the shocks rule this option out at this mass.
+    pub ruled_out: bool,
+}
+
+impl SeatShock {
+    fn new(dose: &ShockDose, e: &ShockExposure) -> SeatShock {
+        SeatShock {
+            dose: dose.clone(),
+            dzd: e.dzd,
+            sd_mpa: e.sd_mpa,
+            r_factor: e.r_factor,
+            probability: e.probability,
+            ruled_out: e.r_factor >= R_RULE_OUT,
+        }
+    }
+}
+
+/// Which options the shocks rule out, and by which criterion.
+#[derive(Debug, Clone, Serialize)]
+pub struct ShockVerdict {
+    /// The criterion in words, with its source.
+    pub criterion: String,
+    /// R factor at or above which an option is ruled out.
+    pub r_threshold: f64,
+    /// The Annex C scenario of every R factor.
+    pub scenario: AnnexC,
+    /// Options ruled out at one or more masses.
+    pub ruled_out: Vec<RuledOut>,
+    /// Why ISO 2631-5 was not evaluated (null when it was).
+    pub not_evaluated: Option<String>,
+}
+
+/// One option the shocks rule out.
+#[derive(Debug, Clone, Serialize)]
+pub struct RuledOut {
+    pub seat: String,
+    /// Masses at which R >= the threshold, kg.
+    pub masses_kg: Vec<f64>,
+    /// False when Clause 5 does not strictly apply at one of those masses
+    /// (the verdict is then indicative).
+    pub applicable: bool,
+}
+
+impl ShockVerdict {
+    /// Verdict over seat results computed with `scenario`.
+    pub fn of_results(results: &[SeatResult], scenario: AnnexC) -> ShockVerdict {
+        let mut ruled_out: Vec<RuledOut> = Vec::new();
+        let shocks = results
+            .iter()
+            .filter_map(|r| r.iso2631_5.as_ref().map(|x| (r, x)));
+        for (r, x) in shocks.clone().filter(|(_, x)| x.ruled_out) {
+            match ruled_out.iter_mut().find(|o| o.seat == r.seat) {
+                Some(o) => {
+                    o.masses_kg.push(r.mass_kg);
+                    o.applicable &= x.dose.applicable;
+                }
+                None => ruled_out.push(RuledOut {
+                    seat: r.seat.clone(),
+                    masses_kg: vec![r.mass_kg],
+                    applicable: x.dose.applicable,
+                }),
+            }
+        }
+        let not_evaluated = (shocks.count() < results.len()).then(|| {
+            format!(
+                "ISO 2631-5 needs fs > {MIN_SAMPLE_RATE_HZ} Hz (Clause 5.1.3 conditions up to 80 Hz): not evaluated for this record"
+            )
+        });
+        ShockVerdict {
+            criterion: format!(
+                "R >= {R_RULE_OUT} (ISO 2631-5:2004 Annex C: high probability of an adverse health effect; ISO 2631-5:2018 Annex C R factor for {}, from age {} over {} years at {} days/year)",
+                scenario.sex.name(),
+                scenario.start_age,
+                scenario.years,
+                scenario.days_per_year
+            ),
+            r_threshold: R_RULE_OUT,
+            scenario,
+            ruled_out,
+            not_evaluated,
+        }
+    }
 }
 
 /// What a report says about one seat option over all masses, judged with
@@ -485,6 +589,8 @@ pub struct Comparison {
     pub chart_mass_kg: f64,
     /// Transmissibility of each option at `chart_mass_kg` (empty unless asked for).
     pub transmissibility: Vec<Curve>,
+    /// ISO 2631-5: which options the shocks rule out.
+    pub shocks: ShockVerdict,
     pub notes: Vec<Note>,
 }
 
@@ -572,8 +678,12 @@ pub fn compare_source(
     validate_masses(&opts.masses)?;
     let ids = option_ids(&opts.seats);
     let baseline = baseline_index(&opts.seats, &ids, opts.baseline.as_deref())?;
+    // ISO 2631-5 is always evaluated on the seat top (where fs allows it)
+    let mut seat_opts = opts.analysis.clone();
+    let scenario = seat_opts.shocks.unwrap_or_default();
+    seat_opts.shocks = (fs > MIN_SAMPLE_RATE_HZ).then_some(scenario);
     let mut floor_sink = AnalysisSink::new(fs, present, &opts.analysis)?;
-    let mut jobs = build_jobs(opts, fs)?;
+    let mut jobs = build_jobs(opts, &seat_opts, fs)?;
     // Pipelined: while the jobs simulate block k on the pool, this thread
     // analyses the floor of block k and reads or generates block k + 1.
     let (mut block, mut next) = (Block::new(present), Block::new(present));
@@ -597,7 +707,7 @@ pub fn compare_source(
     let floor = floor_sink.finish(input)?;
     let mut results = jobs
         .into_iter()
-        .map(|job| seat_result(job, opts, &ids, &floor))
+        .map(|job| seat_result(job, opts, &seat_opts, &ids, &floor))
         .collect::<Result<Vec<_>>>()?;
     apply_changes(&mut results, baseline.map(|b| ids[b].as_str()));
     let options = option_findings(&ids, &opts.seats, &results, floor.input.duration_s);
@@ -608,6 +718,7 @@ pub fn compare_source(
         Vec::new()
     };
     let notes = comparison_notes(opts.preload, &floor);
+    let shocks = ShockVerdict::of_results(&results, scenario);
     Ok(Comparison {
         floor,
         results,
@@ -619,13 +730,14 @@ pub fn compare_source(
         ranking_rule: ranking_rule(),
         chart_mass_kg,
         transmissibility,
+        shocks,
         notes,
     })
 }
 
 /// One job per seat option x mass, before any sample is read (so a bad
 /// model or mass fails early).
-fn build_jobs(opts: &CompareOptions, fs: f64) -> Result<Vec<Job>> {
+fn build_jobs(opts: &CompareOptions, seat_opts: &AnalysisOptions, fs: f64) -> Result<Vec<Job>> {
     let mut jobs = Vec::new();
     for (si, seat) in opts.seats.iter().enumerate() {
         for &m in &opts.masses {
@@ -636,7 +748,7 @@ fn build_jobs(opts: &CompareOptions, fs: f64) -> Result<Vec<Job>> {
                 dc: DcBlock::new(fs, DC_BLOCK_HZ),
                 input: Vec::new(),
                 block: Block::new([false, false, true]),
-                sink: AnalysisSink::new(fs, [false, false, true], &opts.analysis)?,
+                sink: AnalysisSink::new(fs, [false, false, true], seat_opts)?,
             });
         }
     }
@@ -647,6 +759,7 @@ fn build_jobs(opts: &CompareOptions, fs: f64) -> Result<Vec<Job>> {
 fn seat_result(
     job: Job,
     opts: &CompareOptions,
+    seat_opts: &AnalysisOptions,
     ids: &[String],
     floor: &Analysis,
 ) -> Result<SeatResult> {
@@ -672,8 +785,12 @@ fn seat_result(
         .ok_or_else(|| Error::input("seat-top z missing"))?;
     let seat_z = z.metrics.clone();
     axes.insert(Axis::Z, z);
-    let analysis = Analysis::from_axes(z_only.input.clone(), axes.clone(), &opts.analysis)?;
+    let analysis = Analysis::from_axes(z_only.input.clone(), axes.clone(), seat_opts)?;
     let e = &analysis.exposure;
+    let iso2631_5 = match (&axes[&Axis::Z].iso2631_5, &e.iso2631_5) {
+        (Some(d), Some(x)) => Some(SeatShock::new(d, x)),
+        _ => None,
+    };
     let (seat_factor, vdv_ratio) = match floor.axis(Axis::Z).map(|r| &r.metrics) {
         Some(f) if f.aw > 0.0 && f.vdv > 0.0 => (seat_z.aw / f.aw, seat_z.vdv / f.vdv),
         _ => (f64::NAN, f64::NAN),
@@ -719,6 +836,7 @@ fn seat_result(
         change_vs_stock: None,
         horizontal_dominates,
         axes,
+        iso2631_5,
         analysis,
         notes,
     })

@@ -15,6 +15,7 @@ use crate::compare::{
 };
 use crate::error::{Error, Result};
 use crate::exposure::{self, CombinationRule, Daily, Limits, Status};
+use crate::metrics::iso2631_5::{combine_daily, Condition, ShockExposure, R_RULE_OUT};
 use crate::seat::{Preload, SeatModel};
 use crate::signal::{CsvOptions, CsvSource, Source};
 use crate::terrain::lab::{lab_source, LabClass};
@@ -432,6 +433,12 @@ pub struct OptionDay {
     pub a8_change_pct: Option<f64>,
     /// End-stop impacts over the simulated records of the tasks.
     pub endstop_impacts: u64,
+    /// ISO 2631-5:2018 for the shift: the tasks' doses combined by Formula
+    /// (5), then Annex C; `applicable` only when every task's is (null when
+    /// a task's record was sampled too slowly for ISO 2631-5).
+    pub iso2631_5: Option<ShockExposure>,
+    /// R factor at or above [`R_RULE_OUT`]: the shocks rule this option out.
+    pub ruled_out_by_shocks: bool,
     /// Shift-average impact rate: each task's rate weighted by its hours, 1/h.
     pub impacts_per_hour: f64,
     /// Some task hits the end stops more than [`ENDSTOP_RATE_LIMIT_PER_MIN`] per minute.
@@ -463,6 +470,12 @@ pub struct OptionSummary {
     pub mean_vdv: f64,
     /// Mean A(8) change against the baseline, % (null without a baseline).
     pub mean_a8_change_pct: Option<f64>,
+    /// Mean daily ISO 2631-5 dose D_zd, m/s^2, and the largest, over the
+    /// shifts that have one (null: none has).
+    pub mean_dzd: Option<f64>,
+    pub max_dzd: Option<f64>,
+    /// Shifts the shocks rule out (R >= [`R_RULE_OUT`]).
+    pub ruled_out_by_shocks: usize,
     /// Highest end-stop impact rate of this option in any task at any mass, 1/min.
     pub max_impacts_per_min: f64,
     /// `max_impacts_per_min` above [`ENDSTOP_RATE_LIMIT_PER_MIN`].
@@ -655,6 +668,8 @@ pub(crate) fn operator_days(
         for seat in &mr.tasks[0].comparison.seats {
             let mut ops = Vec::new();
             let (mut impacts, mut impact_hours, mut flag) = (0, 0.0, false);
+            let (mut conditions, mut applicable, mut scenario) = (Vec::new(), true, None);
+            let mut complete = true;
             for t in &mr.tasks {
                 let r = t
                     .comparison
@@ -664,7 +679,27 @@ pub(crate) fn operator_days(
                 impacts += r.endstop_impacts;
                 impact_hours += r.impacts_per_min * 60.0 * t.hours;
                 flag |= r.endstop_flag;
+                // the seat top carries ISO 2631-5 where fs allows (compare::compare_source)
+                match (
+                    r.analysis.axis(Axis::Z).and_then(|z| z.iso2631_5.as_ref()),
+                    r.analysis.exposure.iso2631_5.as_ref(),
+                ) {
+                    (Some(d), Some(x)) => {
+                        conditions.push(Condition {
+                            dz: d.dz,
+                            tm_s: d.duration_s,
+                            td_s: t.hours * 3600.0,
+                        });
+                        applicable &= d.applicable;
+                        scenario = Some(x.scenario);
+                    }
+                    _ => complete = false,
+                }
             }
+            let shock = match (complete, scenario) {
+                (true, Some(c)) => Some(c.assess(combine_daily(&conditions), applicable)?),
+                _ => None,
+            };
             let daily = exposure::daily(&ops, CombinationRule::PerAxis, limits)?;
             let e = &daily.exposure;
             let hours = e.exposure_time_h;
@@ -677,6 +712,8 @@ pub(crate) fn operator_days(
                 status: e.status,
                 a8_change_pct: None,
                 endstop_impacts: impacts,
+                ruled_out_by_shocks: shock.as_ref().is_some_and(|x| x.r_factor >= R_RULE_OUT),
+                iso2631_5: shock,
                 impacts_per_hour: if hours > 0.0 {
                     impact_hours / hours
                 } else {
@@ -721,6 +758,10 @@ pub(crate) fn summarize(
                 .collect();
             let n = days.len().max(1) as f64;
             let changes: Vec<f64> = days.iter().filter_map(|d| d.a8_change_pct).collect();
+            let dzd: Vec<f64> = days
+                .iter()
+                .filter_map(|d| d.iso2631_5.as_ref().map(|x| x.dzd))
+                .collect();
             let max_rate = machines
                 .iter()
                 .flat_map(|m| &m.tasks)
@@ -736,6 +777,9 @@ pub(crate) fn summarize(
                 mean_vdv: days.iter().map(|d| d.vdv).sum::<f64>() / n,
                 mean_a8_change_pct: (!changes.is_empty())
                     .then(|| changes.iter().sum::<f64>() / changes.len() as f64),
+                mean_dzd: (!dzd.is_empty()).then(|| dzd.iter().sum::<f64>() / dzd.len() as f64),
+                max_dzd: dzd.iter().copied().reduce(f64::max),
+                ruled_out_by_shocks: days.iter().filter(|d| d.ruled_out_by_shocks).count(),
                 max_impacts_per_min: max_rate,
                 endstop_flag: max_rate > ENDSTOP_RATE_LIMIT_PER_MIN,
                 rank: 0,

@@ -267,6 +267,8 @@ fn seat_map(key: &str) -> String {
         "time_to_elv_vdv_h" => "/time_to_elv_h/vdv".into(),
         "a8_change_pct" => "/change_vs_stock/a8_pct".into(),
         "vdv_change_pct" => "/change_vs_stock/vdv_pct".into(),
+        "dz" | "peaks" | "peak_max" | "applicable" | "regime" | "dzd" | "sd_mpa" | "r_factor"
+        | "probability" | "ruled_out" => format!("/iso2631_5/{key}"),
         k => format!("/{k}"),
     }
 }
@@ -467,7 +469,11 @@ fn summary_json(f: &FleetResult) -> Vec<Value> {
 #[test]
 fn fleet_tables_csv_table_and_html_match_the_json() {
     let f = fleet(Limits::default());
-    let map = |k: &str| format!("/{k}");
+    let map = |k: &str| match k {
+        "dzd" | "sd_mpa" | "r_factor" | "probability" => format!("/iso2631_5/{k}"),
+        "iso2631_5_applicable" => "/iso2631_5/applicable".into(),
+        k => format!("/{k}"),
+    };
     let ops = operator_json(&f);
     let cols = schema::fleet_operators();
     let (header, rows) = parse_csv(&report::fleet_operators_csv(&f).unwrap());

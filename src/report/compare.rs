@@ -9,7 +9,7 @@ use crate::signal::Axis;
 use std::fmt::Write;
 
 /// Columns of the compare table (the CSV has them all).
-const TABLE_KEYS: [&str; 17] = [
+const TABLE_KEYS: [&str; 21] = [
     "seat",
     "mass_kg",
     "seat_factor",
@@ -27,6 +27,10 @@ const TABLE_KEYS: [&str; 17] = [
     "endstop_flag",
     "a8_change_pct",
     "vdv_change_pct",
+    "dzd",
+    "sd_mpa",
+    "r_factor",
+    "applicable",
 ];
 
 /// The seat results columns shown in the compare table.
@@ -61,6 +65,7 @@ pub fn compare_table(c: &Comparison) -> String {
     );
     s.push_str(&text::table(&table_columns(), &c.results));
     s.push('\n');
+    super::shocks::compare_verdict(c, &mut s);
     s.push_str(&ranking_text(c));
     for n in &c.notes {
         let _ = writeln!(s, "note: {n}");

@@ -30,6 +30,7 @@ pub fn fleet_table(f: &FleetResult) -> String {
     }
     let _ = writeln!(s, "\nfleet summary (rule: {}):", f.ranking_rule);
     s.push_str(&text::table(&schema::fleet_summary(), &ranked(f)));
+    super::shocks::fleet_legend(&mut s);
     if let Some(b) = &f.baseline {
         let _ = writeln!(s, "changes (dA(8)) against {b}");
     }

@@ -515,6 +515,11 @@ pub fn comparison_section(c: &Comparison, prefix: &str) -> Result<String> {
     }
     h.push_str("</ul>\n");
     h.push_str(&html_table(&super::compare::table_columns(), &c.results));
+    let mut verdict = String::new();
+    super::shocks::compare_verdict(c, &mut verdict);
+    for l in verdict.lines() {
+        let _ = writeln!(h, "<p class=\"note\">{}</p>", esc(l));
+    }
     let caps = [
         format!("A(8) per option and mass, with the EAV ({}) and ELV ({} m/s²) in force.", l.eav_a8, l.elv_a8),
         format!("VDV per option and mass, with the EAV ({}) and ELV ({} m/s^1.75).", l.eav_vdv, l.elv_vdv),
@@ -610,6 +615,9 @@ pub fn render_fleet_html(f: &crate::fleet::FleetResult, title: &str) -> Result<S
         &schema::fleet_operators(),
         &schema::operator_rows(f),
     ));
+    let mut legend = String::new();
+    super::shocks::fleet_legend(&mut legend);
+    let _ = writeln!(h, "<p class=\"note\">{}</p>", esc(legend.trim_end()));
     let groups: Vec<String> = f
         .operators
         .iter()

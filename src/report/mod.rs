@@ -18,6 +18,7 @@ pub mod html;
 pub mod pdf;
 pub mod schema;
 pub mod seat_test;
+pub mod shocks;
 pub mod text;
 pub mod transmissibility;
 
@@ -134,6 +135,7 @@ pub fn analysis_table(a: &Analysis) -> String {
         axis_or_dash(a.dominant_axis)
     );
     exposure_table(&a.exposure, &mut s);
+    shocks::analysis_extras_table(a, &mut s);
     for (axis, adv) in a.advisories() {
         let _ = writeln!(s, "  advisory: {axis}: {adv}");
     }
@@ -170,5 +172,7 @@ pub fn analysis_table(a: &Analysis) -> String {
 /// # Errors
 /// As [`csv::csv`].
 pub fn analysis_csv(a: &Analysis) -> crate::Result<String> {
-    csv::csv(&schema::axis_metrics(), &schema::axis_rows(a))
+    let mut cols = schema::axis_metrics();
+    cols.extend(shocks::axis_columns(a));
+    csv::csv(&cols, &schema::axis_rows(a))
 }

@@ -14,6 +14,7 @@ use crate::analysis::{Analysis, AxisResult};
 use crate::compare::SeatResult;
 use crate::exposure::{Daily, Exposure, HealthZone, OperationShare, Status};
 use crate::fleet::{FleetResult, OperatorResult, OptionDay, OptionSummary};
+use crate::metrics::comfort::Comfort;
 use crate::signal::Axis;
 use crate::sim::{Curve, Point};
 
@@ -112,7 +113,7 @@ pub struct Column<R> {
 }
 
 impl<R> Column<R> {
-    const fn new(
+    pub(crate) const fn new(
         key: &'static str,
         header: &'static str,
         unit: &'static str,
@@ -155,7 +156,7 @@ pub fn seat_results() -> Vec<Column<SeatResult>> {
     fn zm(r: &SeatResult, f: fn(&crate::metrics::AxisMetrics) -> f64, p: usize) -> Cell {
         Cell::opt(z_metrics(r).map(f), p)
     }
-    vec![
+    let mut cols: Vec<Column<SeatResult>> = vec![
         Column::new("seat", "seat", "", |r| text(&r.seat)),
         Column::new("mass_kg", "mass", "kg", |r| Cell::num(r.mass_kg, 1)),
         Column::new("preload", "preload", "", |r| Cell::Enum {
@@ -203,7 +204,9 @@ pub fn seat_results() -> Vec<Column<SeatResult>> {
             Cell::opt(r.change_vs_stock.map(|c| c.vdv_pct), 1)
         }),
         Column::new("seat_source", "seat file", "", |r| text(&r.seat_source)),
-    ]
+    ];
+    cols.extend(super::shocks::seat_columns());
+    cols
 }
 
 /// One row of the axis metrics table: an axis of an analysis, or (axis
@@ -213,6 +216,8 @@ pub struct AxisRow<'a> {
     pub axis: Option<Axis>,
     pub result: Option<&'a AxisResult>,
     pub exposure: &'a Exposure,
+    /// Comfort of the analysis (ISO 2631-1 8.2), if computed.
+    pub comfort: Option<&'a Comfort>,
 }
 
 /// The rows of an analysis: each axis, then the daily row.
@@ -225,6 +230,7 @@ pub fn axis_rows(a: &Analysis) -> Vec<AxisRow<'_>> {
             axis: Some(axis),
             result: Some(r),
             exposure: &a.exposure,
+            comfort: a.comfort.as_ref(),
         })
         .collect();
     v.push(AxisRow {
@@ -232,6 +238,7 @@ pub fn axis_rows(a: &Analysis) -> Vec<AxisRow<'_>> {
         axis: None,
         result: None,
         exposure: &a.exposure,
+        comfort: a.comfort.as_ref(),
     });
     v
 }
@@ -354,7 +361,7 @@ pub fn operator_rows(f: &FleetResult) -> Vec<(&OperatorResult, &OptionDay)> {
 
 /// Fleet operators: one row per operator x machine x seat option.
 pub fn fleet_operators<'a>() -> Vec<Column<(&'a OperatorResult, &'a OptionDay)>> {
-    vec![
+    let mut cols: Vec<Column<(&'a OperatorResult, &'a OptionDay)>> = vec![
         Column::new("operator", "operator", "", |r| text(&r.0.operator)),
         Column::new("mass_kg", "mass", "kg", |r| Cell::num(r.0.mass_kg, 1)),
         Column::new("machine", "machine", "", |r| text(&r.0.machine)),
@@ -379,12 +386,14 @@ pub fn fleet_operators<'a>() -> Vec<Column<(&'a OperatorResult, &'a OptionDay)>>
         Column::new("hgcz_b1", "Annex B (B.1)", "", |r| {
             zone(r.1.daily.exposure.hgcz_b1)
         }),
-    ]
+    ];
+    cols.extend(super::shocks::fleet_day_columns());
+    cols
 }
 
 /// Fleet summary: one row per seat option, in rank order.
 pub fn fleet_summary() -> Vec<Column<OptionSummary>> {
-    vec![
+    let mut cols: Vec<Column<OptionSummary>> = vec![
         Column::new("rank", "rank", "", |r| Cell::Int(r.rank as u64)),
         Column::new("seat", "seat", "", |r| text(&r.seat)),
         Column::new("operators", "shifts", "", |r| Cell::Int(r.operators as u64)),
@@ -407,7 +416,9 @@ pub fn fleet_summary() -> Vec<Column<OptionSummary>> {
         Column::new("endstop_flag", "end stops", "", |r| {
             Cell::Flag(r.endstop_flag)
         }),
-    ]
+    ];
+    cols.extend(super::shocks::fleet_summary_columns());
+    cols
 }
 
 /// The rows of the transmissibility table: every point of every curve.
