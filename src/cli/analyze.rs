@@ -283,8 +283,10 @@ pub fn analyze_path(
 ) -> anyhow::Result<wbv::analysis::Analysis> {
     let mut src = open_log(path, read)?;
     let pb = progress_bar(None, &path.display().to_string());
-    with_progress(&pb, |cb| wbv::analysis::analyze_csv(&mut src, opts, Some(cb)))
-        .map_err(cli_error)
+    with_progress(&pb, |cb| {
+        wbv::analysis::analyze_csv(&mut src, opts, Some(cb))
+    })
+    .map_err(cli_error)
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
