@@ -188,3 +188,39 @@ impl Error {
         }
     }
 }
+
+/// 1-based line and column (in characters) of byte offset `at` in `text`.
+pub(crate) fn line_col(text: &str, at: usize) -> (u64, usize) {
+    let before = &text[..at.min(text.len())];
+    let line = before.matches('\n').count() as u64 + 1;
+    let col = before
+        .rsplit('\n')
+        .next()
+        .map(|l| l.chars().count() + 1)
+        .unwrap_or(1);
+    (line, col)
+}
+
+/// A TOML syntax / unknown-key / type error of file `path` (text `text`) as
+/// [`Error::Parse`] with line and column; an error at the very end points at
+/// the last line (no column). One mapper for the fleet and assessment files.
+pub(crate) fn toml_parse_error(e: &toml::de::Error, text: &str, path: &std::path::Path) -> Error {
+    let (line, column) = e
+        .span()
+        .map(|s| {
+            let (l, c) = line_col(text, s.start);
+            let last = text.trim_end_matches('\n').matches('\n').count() as u64 + 1;
+            if l > last {
+                (last, None)
+            } else {
+                (l, Some(c))
+            }
+        })
+        .unwrap_or((0, None));
+    Error::Parse {
+        path: path.to_path_buf(),
+        line,
+        column,
+        message: crate::terrain::iso8608::toml_message(e),
+    }
+}

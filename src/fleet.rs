@@ -173,33 +173,8 @@ impl Fleet {
     /// # Errors
     /// As [`Fleet::from_file`].
     pub fn from_toml_str(text: &str, path: &Path, base_dir: &Path) -> Result<Fleet> {
-        let mut f: Fleet = toml::from_str(text).map_err(|e| {
-            let (line, column) = e
-                .span()
-                .map(|s| {
-                    let before = &text[..s.start.min(text.len())];
-                    let line = before.matches('\n').count() as u64 + 1;
-                    let col = before
-                        .rsplit('\n')
-                        .next()
-                        .map(|l| l.chars().count() + 1)
-                        .unwrap_or(1);
-                    // an error at the very end points at the last line
-                    let last = text.trim_end_matches('\n').matches('\n').count() as u64 + 1;
-                    if line > last {
-                        (last, None)
-                    } else {
-                        (line, Some(col))
-                    }
-                })
-                .unwrap_or((0, None));
-            Error::Parse {
-                path: path.to_path_buf(),
-                line,
-                column,
-                message: crate::terrain::iso8608::toml_message(&e),
-            }
-        })?;
+        let mut f: Fleet =
+            toml::from_str(text).map_err(|e| crate::error::toml_parse_error(&e, text, path))?;
         f.base_dir = base_dir.to_path_buf();
         f.source_name = path.display().to_string();
         f.validate()?;

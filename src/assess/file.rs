@@ -448,17 +448,7 @@ impl AssessmentFile {
 
 // ------------------------------------------------------------------ parsing
 
-/// 1-based line and column of byte offset `at` in `text`.
-fn line_col(text: &str, at: usize) -> (u64, usize) {
-    let before = &text[..at.min(text.len())];
-    let line = before.matches('\n').count() as u64 + 1;
-    let col = before
-        .rsplit('\n')
-        .next()
-        .map(|l| l.chars().count() + 1)
-        .unwrap_or(1);
-    (line, col)
-}
+use crate::error::line_col;
 
 /// Collects semantic problems with their places.
 struct Problems<'a> {
@@ -575,26 +565,8 @@ impl AssessmentFile {
     /// # Errors
     /// As [`AssessmentFile::from_file`].
     pub fn from_toml_str(text: &str, path: &Path, base_dir: &Path) -> Result<AssessmentFile> {
-        let raw: RawFile = toml::from_str(text).map_err(|e| {
-            let (line, column) = e
-                .span()
-                .map(|s| {
-                    let (l, c) = line_col(text, s.start);
-                    let last = text.trim_end_matches('\n').matches('\n').count() as u64 + 1;
-                    if l > last {
-                        (last, None)
-                    } else {
-                        (l, Some(c))
-                    }
-                })
-                .unwrap_or((0, None));
-            Error::Parse {
-                path: path.to_path_buf(),
-                line,
-                column,
-                message: crate::terrain::iso8608::toml_message(&e),
-            }
-        })?;
+        let raw: RawFile =
+            toml::from_str(text).map_err(|e| crate::error::toml_parse_error(&e, text, path))?;
         let mut p = Problems {
             text,
             path,
