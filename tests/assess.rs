@@ -329,42 +329,280 @@ fn bad_assessment_files_get_file_line_errors() {
     );
 }
 
-/// Cells of `<table id="t-ID">` as text rows (header first).
-fn html_table(html: &str, id: &str) -> Vec<Vec<String>> {
-    let start = html
-        .find(&format!("<table id=\"t-{id}\">"))
-        .unwrap_or_else(|| panic!("table {id}"));
-    let body = &html[start..start + html[start..].find("</table>").unwrap()];
-    body.split("<tr>")
-        .skip(1)
-        .map(|row| {
-            let mut cells = Vec::new();
-            let mut rest = row;
-            while let Some(i) = rest.find("<t") {
-                let after = &rest[i..];
-                let open_end = after.find('>').unwrap() + 1;
-                let close = after.find("</t").unwrap();
-                let c = &after[open_end..close];
-                cells.push(
-                    c.replace("&amp;", "&")
-                        .replace("&lt;", "<")
-                        .replace("&gt;", ">")
-                        .replace("&quot;", "\""),
-                );
-                rest = &after[close + 3..];
+/// The assessment's tables, in report order (one CSV file each).
+const TABLES: [&str; 7] = wbv::report::assess::TABLE_IDS;
+
+/// The JSON rows of table `id`, each an object holding the CSV keys, built
+/// here from the assessment's JSON (nested fields flattened).
+fn json_rows(j: &Value, id: &str) -> Vec<Value> {
+    let obj = |v: &Value| v.as_object().unwrap().clone();
+    let with = |v: &Value, extra: &[(&str, Value)]| {
+        let mut m = obj(v);
+        for (k, x) in extra {
+            m.insert(k.to_string(), x.clone());
+        }
+        Value::Object(m)
+    };
+    let ops = j["operations"].as_array().unwrap();
+    let d = &j["daily"];
+    let qs = [("a8", "m/s^2"), ("vdv", "m/s^1.75")];
+    match id {
+        "operations" => ops
+            .iter()
+            .map(|o| {
+                let r = &o["quality"]["representative"];
+                let mut extra: Vec<(String, Value)> = ["measured_s", "required_s", "met"]
+                    .iter()
+                    .map(|k| (k.to_string(), r[k].clone()))
+                    .collect();
+                for p in ["partial_a8", "partial_vdv"] {
+                    for ax in ["x", "y", "z"] {
+                        extra.push((format!("{p}_{ax}"), o[p][ax].clone()));
+                    }
+                }
+                let extra: Vec<(&str, Value)> =
+                    extra.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
+                with(o, &extra)
+            })
+            .collect(),
+        "axes" => ops
+            .iter()
+            .flat_map(|o| {
+                o["axes"].as_object().unwrap().iter().map(move |(ax, r)| {
+                    let mut m = r.as_object().unwrap().clone();
+                    m.insert("operation".into(), o["name"].clone());
+                    m.insert("axis".into(), Value::String(ax.clone()));
+                    Value::Object(m)
+                })
+            })
+            .collect(),
+        "daily" => qs
+            .iter()
+            .map(|(q, unit)| {
+                serde_json::json!({
+                    "quantity": q, "value": d[q], "unit": unit, "axis": d[format!("{q}_axis")],
+                    "eav": d["limits"][format!("eav_{q}")], "elv": d["limits"][format!("elv_{q}")],
+                    "status": d[format!("{q}_status")],
+                    "time_to_eav_h": d["time_to_eav_h"][q], "time_to_elv_h": d["time_to_elv_h"][q],
+                })
+            })
+            .collect(),
+        "summary" => vec![d.clone()],
+        "uncertainty_components" => {
+            let u = &j["uncertainty"];
+            ["sampling", "instrument", "position", "declared", "time"]
+                .iter()
+                .filter(|c| u["a8"]["components"].get(**c).is_some())
+                .map(|c| {
+                    let (a, v) = (&u["a8"]["components"][c], &u["vdv"]["components"][c]);
+                    serde_json::json!({"component": c, "a8_rel": a["rel"], "a8_dof": a["dof"],
+                        "vdv_rel": v["rel"], "vdv_dof": v["dof"]})
+                })
+                .collect()
+        }
+        "uncertainty" => qs
+            .iter()
+            .map(|(q, _)| with(&j["uncertainty"][q], &[("quantity", Value::from(*q))]))
+            .collect(),
+        "decision" => ["eav", "elv"]
+            .iter()
+            .flat_map(|l| {
+                qs.iter().map(move |(q, _)| {
+                    with(
+                        &j["decision"][l][q],
+                        &[("against", Value::from(*l)), ("quantity", Value::from(*q))],
+                    )
+                })
+            })
+            .collect(),
+        other => panic!("unknown table {other}"),
+    }
+}
+
+/// Table text of a JSON string value: the report's plain words.
+fn label(key: &str, s: &str) -> String {
+    let plain = match (key, s) {
+        ("component", "sampling") => "sampling of the work (from the logs)",
+        ("component", "instrument") => "instrument chain",
+        ("component", "position") => "transducer position and coupling",
+        ("component", "declared") => "typed-in (declared) values",
+        ("component", "time") => "daily durations",
+        (_, s) => match s {
+            "a8" => "A(8)",
+            "vdv" => "VDV",
+            "eav" => "EAV",
+            "elv" => "ELV",
+            "below_eav" => "below the EAV",
+            "eav_to_elv" => "at or above the EAV, below the ELV",
+            "above_elv" => "at or above the ELV",
+            "below_zone" => "below the caution zone",
+            "caution_zone" => "in the caution zone",
+            "above_zone" => "above the caution zone",
+            "exceeds" => "exceeds (95 %)",
+            "cannot_be_shown_below" => "cannot be shown below",
+            "below" => "below (95 %)",
+            "stated" => "stated, not verified",
+            other => other,
+        },
+    };
+    plain.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// One cell against its JSON value: `exact` (CSV: full precision, serde
+/// spelling, empty for null) or as a table shows it (printed decimals,
+/// plain words, `-`/`never` for null, yes/no).
+#[track_caller]
+fn check_cell(key: &str, cell: &str, v: &Value, exact: bool, at: &str) {
+    let at = format!("{at}: cell `{cell}`, JSON {v}");
+    match v {
+        Value::Null if exact => assert_eq!(cell, "", "{at}"),
+        Value::Null => assert!(cell == "-" || cell == "never", "{at}"),
+        Value::Bool(b) if exact => assert_eq!(cell, b.to_string(), "{at}"),
+        Value::Bool(b) => assert_eq!(cell, if *b { "yes" } else { "no" }, "{at}"),
+        Value::Number(n) => {
+            let want = n.as_f64().unwrap();
+            let got: f64 = cell
+                .parse()
+                .unwrap_or_else(|_| panic!("{at}: not a number"));
+            if exact {
+                assert_eq!(got, want, "{at}");
+            } else {
+                let dp = cell.split('.').nth(1).map_or(0, str::len);
+                assert_eq!(format!("{want:.dp$}"), cell, "{at}");
             }
-            cells
+        }
+        Value::String(s) if exact => assert_eq!(cell, s, "{at}"),
+        Value::String(s) => assert_eq!(cell, label(key, s), "{at}"),
+        other => panic!("{at}: unexpected JSON {other}"),
+    }
+}
+
+/// Check rows of cells (in `keys` order) against the JSON rows.
+#[track_caller]
+fn check_rows(what: &str, keys: &[String], rows: &[Vec<String>], json: &[Value], exact: bool) {
+    assert!(!json.is_empty(), "{what}: no rows");
+    assert_eq!(rows.len(), json.len(), "{what}: row count");
+    for (i, (r, j)) in rows.iter().zip(json).enumerate() {
+        assert_eq!(r.len(), keys.len(), "{what} row {i}: {r:?}");
+        for (k, c) in keys.iter().zip(r) {
+            let v = j
+                .get(k)
+                .unwrap_or_else(|| panic!("{what}: no JSON for column `{k}` in {j}"));
+            check_cell(k, c, v, exact, &format!("{what} row {i}, column `{k}`"));
+        }
+    }
+}
+
+/// Header and records of a CSV text.
+fn parse_csv(text: &str) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut rd = csv::ReaderBuilder::new().from_reader(text.as_bytes());
+    let header = rd.headers().unwrap().iter().map(String::from).collect();
+    let rows = rd
+        .records()
+        .map(|r| r.unwrap().iter().map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+fn unescape(s: &str) -> String {
+    s.replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&quot;", "\"")
+        .replace("&amp;", "&")
+}
+
+/// The table inside `<div class="tbl" id="t-ID">`: its `data-key`s and rows.
+fn parse_html_table(html: &str, id: &str) -> (Vec<String>, Vec<Vec<String>>) {
+    let start = html
+        .find(&format!("<div class=\"tbl\" id=\"t-{id}\">"))
+        .unwrap_or_else(|| panic!("table {id} in the HTML"));
+    let t = &html[start..];
+    let t = &t[..t.find("</table>").unwrap()];
+    let keys = t
+        .split("data-key=\"")
+        .skip(1)
+        .map(|s| s[..s.find('"').unwrap()].to_string())
+        .collect();
+    let rows = t
+        .split("<tr class=")
+        .skip(1)
+        .map(|r| {
+            r.split("<td")
+                .skip(1)
+                .map(|c| {
+                    let c = &c[c.find('>').unwrap() + 1..];
+                    unescape(&c[..c.find("</td>").unwrap()])
+                })
+                .collect()
+        })
+        .collect();
+    (keys, rows)
+}
+
+/// Text blocks of `wbv assess --format table` after the two heading lines:
+/// (title, header, rows) split on runs of two or more spaces.
+fn parse_text_tables(text: &str) -> Vec<(String, Vec<String>, Vec<Vec<String>>)> {
+    let split = |l: &str| -> Vec<String> {
+        l.trim()
+            .split("  ")
+            .map(str::trim)
+            .filter(|c| !c.is_empty())
+            .map(String::from)
+            .collect()
+    };
+    text.split("\n\n")
+        .skip(1)
+        .take(TABLES.len())
+        .map(|b| {
+            let lines: Vec<&str> = b.lines().collect();
+            (
+                lines[0].to_string(),
+                split(lines[1]),
+                lines[3..].iter().map(|l| split(l)).collect(),
+            )
         })
         .collect()
 }
 
-fn csv_rows(text: &str) -> Vec<Vec<String>> {
-    let mut rd = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .from_reader(text.as_bytes());
-    rd.records()
-        .map(|r| r.unwrap().iter().map(String::from).collect())
-        .collect()
+/// Every table of a report directory, in every format, against its
+/// `assessment.json`: the CSV files exactly, the HTML tables and (with
+/// poppler) the PDF's rows to the decimals shown. Returns the JSON.
+fn check_report_dir(rep: &Path, what: &str) -> Value {
+    let j: Value =
+        serde_json::from_str(&std::fs::read_to_string(rep.join("assessment.json")).unwrap())
+            .unwrap();
+    let html = std::fs::read_to_string(rep.join("report.html")).unwrap();
+    let pdf_text = tool_or_skip("pdftotext", "poppler-utils", what).map(|()| {
+        // content-stream order: each row's cells follow one another
+        let out = Command::new("pdftotext")
+            .arg("-raw")
+            .arg(rep.join("report.pdf"))
+            .arg("-")
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "pdftotext");
+        // whitespace left out: a long word (a path) may break across lines
+        String::from_utf8_lossy(&out.stdout).replace(char::is_whitespace, "")
+    });
+    for id in TABLES {
+        let json = json_rows(&j, id);
+        let (keys, rows) =
+            parse_csv(&std::fs::read_to_string(rep.join(format!("{id}.csv"))).unwrap());
+        check_rows(&format!("{what} {id}.csv"), &keys, &rows, &json, true);
+        let (hkeys, hrows) = parse_html_table(&html, id);
+        assert_eq!(hkeys, keys, "{what} {id}: HTML columns are the CSV's");
+        check_rows(&format!("{what} {id} HTML"), &hkeys, &hrows, &json, false);
+        if let Some(flat) = &pdf_text {
+            for r in &hrows {
+                let line = r.concat().replace(char::is_whitespace, "");
+                assert!(
+                    flat.contains(&line),
+                    "{what} {id}: PDF row `{line}` (cell by cell as the HTML) not in the PDF text"
+                );
+            }
+        }
+    }
+    j
 }
 
 #[test]
@@ -387,6 +625,7 @@ fn report_formats_agree_and_render() {
         "axes.csv",
         "daily.csv",
         "summary.csv",
+        "uncertainty_components.csv",
         "uncertainty.csv",
         "decision.csv",
     ] {
@@ -401,64 +640,35 @@ fn report_formats_agree_and_render() {
         assert!(!html.contains(pat), "no network resources: {pat}");
     }
     assert!(html.contains("@page { size: A4"));
-    // HTML cells == CSV cells (numbers rounded to the HTML's decimals)
-    let mut numbers = Vec::new();
-    for id in [
-        "operations",
-        "axes",
-        "daily",
-        "summary",
-        "uncertainty",
-        "decision",
-    ] {
-        let h = html_table(&html, id);
-        let c = csv_rows(&std::fs::read_to_string(rep.join(format!("{id}.csv"))).unwrap());
-        assert_eq!(h.len(), c.len(), "{id}: rows");
-        assert_eq!(h[0], c[0], "{id}: header");
-        for (hr, cr) in h.iter().zip(&c).skip(1) {
-            assert_eq!(hr.len(), cr.len(), "{id}: columns");
-            for (hc, cc) in hr.iter().zip(cr) {
-                let num = hc.trim_end_matches(" %").trim_end_matches(" h");
-                match (num.parse::<f64>(), cc.parse::<f64>()) {
-                    (Ok(_), Ok(v)) => {
-                        let dp = num.split('.').nth(1).map(str::len).unwrap_or(0);
-                        let v = if hc.ends_with(" %") { 100.0 * v } else { v };
-                        assert_eq!(format!("{v:.dp$}"), num, "{id}: {hc} vs {cc}");
-                        numbers.push(hc.clone());
-                    }
-                    _ if hc == "-" => assert_eq!(cc, "", "{id}"),
-                    _ if cc.parse::<f64>().is_ok() => {} // fmt_hours text such as "24.5 min"
-                    _ => assert_eq!(hc, cc, "{id}"),
-                }
-            }
-        }
+    // every cell of the CSV, HTML and PDF tables against the JSON
+    assert_eq!(check_report_dir(&rep, "assess report"), j);
+    // the text table: the same columns (CSV keys) and cells
+    let out = wbv(&["assess", EXAMPLE]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let blocks = parse_text_tables(&text);
+    assert_eq!(blocks.len(), TABLES.len(), "{text}");
+    for (id, (title, header, rows)) in TABLES.iter().zip(&blocks) {
+        let (keys, _) = parse_csv(&std::fs::read_to_string(rep.join(format!("{id}.csv"))).unwrap());
+        assert_eq!(header.len(), keys.len(), "{id} ({title}): {header:?}");
+        check_rows(
+            &format!("text {id}"),
+            &keys,
+            rows,
+            &json_rows(&j, id),
+            false,
+        );
     }
-    // CSV == JSON for the day's values (to the last bit but one: serde_json's
-    // default float parser may differ from Rust's by one ulp)
-    let daily = csv_rows(&std::fs::read_to_string(rep.join("daily.csv")).unwrap());
-    assert!(close(
-        daily[1][1].parse::<f64>().unwrap(),
-        j["daily"]["a8"].as_f64().unwrap(),
-        1e-15
-    ));
-    assert!(close(
-        daily[2][1].parse::<f64>().unwrap(),
-        j["daily"]["vdv"].as_f64().unwrap(),
-        1e-15
-    ));
-    let unc = csv_rows(&std::fs::read_to_string(rep.join("uncertainty.csv")).unwrap());
-    let row = unc.iter().find(|r| r[0].starts_with("combined")).unwrap();
-    assert!(close(
-        row[1].parse::<f64>().unwrap(),
-        j["uncertainty"]["a8"]["combined_rel"].as_f64().unwrap(),
-        1e-15
-    ));
-    let ops = csv_rows(&std::fs::read_to_string(rep.join("operations.csv")).unwrap());
-    assert!(close(
-        ops[1][9].parse::<f64>().unwrap(),
-        j["operations"][0]["partial_a8"]["z"].as_f64().unwrap(),
-        1e-15
-    ));
+    // the CSV of --format csv: every table after its `# id` line, as the files
+    let out = wbv(&["assess", EXAMPLE, "--format", "csv"]);
+    assert!(out.status.success());
+    let csv_text = String::from_utf8(out.stdout).unwrap();
+    for (block, id) in csv_text.split("\n\n").zip(TABLES) {
+        let (head, body) = block.split_once('\n').unwrap();
+        assert_eq!(head, format!("# {id}"));
+        let file = std::fs::read_to_string(rep.join(format!("{id}.csv"))).unwrap();
+        assert_eq!(format!("{}\n", body.trim_end()), file, "{id}");
+    }
 
     // the PDF: opens, renders, and its text holds the numbers, status and metadata
     if tool_or_skip(
@@ -535,10 +745,6 @@ fn report_formats_agree_and_render() {
         for f in &fields {
             let f: String = f.split_whitespace().collect::<Vec<_>>().join(" ");
             assert!(flat.contains(&f), "metadata `{f}` in the PDF text");
-        }
-        // every number of the HTML tables appears in the PDF text
-        for n in &numbers {
-            assert!(flat.contains(n.as_str()), "number {n} in the PDF");
         }
     }
 
@@ -626,9 +832,8 @@ fn typed_in_magnitudes_and_quick_reports() {
         for f in ["report.html", "report.pdf", "assessment.json", "daily.csv"] {
             assert!(rep.join(f).is_file(), "{name}: {f}");
         }
-        let j: Value =
-            serde_json::from_str(&std::fs::read_to_string(rep.join("assessment.json")).unwrap())
-                .unwrap();
+        // the quick reports go through the same schemas: every cell checked
+        let j = check_report_dir(&rep, name);
         assert_eq!(j["assessment"]["site"], "not stated");
         assert_eq!(j["operations"][0]["duration_source"], "stated");
         if name == "an" {

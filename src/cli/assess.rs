@@ -54,7 +54,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let text = match args.format {
         Format::Table => wbv::report::assess::assessment_text(&a),
         Format::Json => wbv::report::to_json(&a)?,
-        Format::Csv => wbv::report::assess::assessment_csv(&a),
+        Format::Csv => wbv::report::assess::assessment_csv(&a)?,
     };
     emit(args.output.as_deref(), &text)
 }

@@ -1,116 +1,134 @@
-//! Tables of an exposure assessment (`wbv assess`), built once from
-//! [`Assessment`] and read by every renderer: the text table, the CSV files,
-//! the HTML report and the PDF. A cell holds its display text (fixed decimals
-//! per column) and the exact value written to CSV, so every format shows the
-//! same numbers.
+//! Tables of an exposure assessment (`wbv assess`). Each table is one
+//! column schema of [`super::schema`] (`assess_*`); [`visit`] hands every
+//! table, with its rows, to a renderer ([`Tables`]): the text table, the CSV
+//! files, the HTML report and the PDF walk the same columns, so every format
+//! shows the same numbers.
 
-use super::{csv_field, fmt_hours};
+use super::schema::{self, Column};
+use super::{csv, text};
 use crate::assess::uncertainty::Outcome;
 use crate::assess::Assessment;
+use crate::error::Result;
 use crate::exposure::{HealthZone, Status};
 use std::fmt::Write;
 
-/// One cell: display text, and the exact number behind it (CSV, checks).
+/// Identity of one table of the assessment.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Cell {
-    pub text: String,
-    pub value: Option<f64>,
-}
-
-impl Cell {
-    /// Text cell.
-    pub fn text(s: impl Into<String>) -> Cell {
-        Cell {
-            text: s.into(),
-            value: None,
-        }
-    }
-
-    /// Number shown with `dp` decimals ("-" when absent).
-    pub fn num(v: Option<f64>, dp: usize) -> Cell {
-        match v {
-            Some(v) if v.is_finite() => Cell {
-                text: format!("{v:.dp$}"),
-                value: Some(v),
-            },
-            _ => Cell::text("-"),
-        }
-    }
-
-    /// A fraction shown as a percentage with one decimal; the value stays the fraction.
-    pub fn pct(v: f64) -> Cell {
-        Cell {
-            text: format!("{:.1} %", 100.0 * v),
-            value: Some(v),
-        }
-    }
-
-    /// CSV field: the exact value when numeric, else the text.
-    pub fn csv(&self) -> String {
-        match self.value {
-            Some(v) => v.to_string(),
-            None if self.text == "-" => String::new(),
-            None => csv_field(&self.text),
-        }
-    }
-}
-
-/// A table with an id (file name of its CSV, HTML id), title and rows.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Table {
+pub struct TableInfo {
+    /// File name of its CSV (`<id>.csv`), HTML id (`t-<id>`).
     pub id: &'static str,
+    /// Title in the text output.
     pub title: String,
-    pub header: Vec<String>,
-    pub rows: Vec<Vec<Cell>>,
 }
 
-impl Table {
-    /// CSV text with a header row.
-    pub fn to_csv(&self) -> String {
-        let mut s = self
-            .header
-            .iter()
-            .map(|h| csv_field(h))
-            .collect::<Vec<_>>()
-            .join(",");
-        s.push('\n');
-        for r in &self.rows {
-            s.push_str(&r.iter().map(Cell::csv).collect::<Vec<_>>().join(","));
-            s.push('\n');
-        }
-        s
-    }
+/// A renderer of the assessment's tables: called once per table with its
+/// column schema and rows.
+pub trait Tables {
+    fn table<R>(&mut self, t: &TableInfo, cols: &[Column<R>], rows: &[R]);
+}
 
-    /// Aligned plain-text table.
-    pub fn to_text(&self) -> String {
-        let n = self.header.len();
-        let mut w: Vec<usize> = self.header.iter().map(|h| h.chars().count()).collect();
-        for r in &self.rows {
-            for (i, c) in r.iter().enumerate().take(n) {
-                w[i] = w[i].max(c.text.chars().count());
-            }
-        }
-        let mut s = format!("{}\n", self.title);
-        let line = |cells: Vec<&str>| {
-            let mut l = String::from(" ");
-            for (i, c) in cells.iter().enumerate() {
-                let pad = w[i] - c.chars().count();
-                if i == 0 {
-                    let _ = write!(l, " {c}{}", " ".repeat(pad));
-                } else {
-                    let _ = write!(l, "  {}{c}", " ".repeat(pad));
-                }
-            }
-            l.trim_end().to_string()
-        };
-        s.push_str(&line(self.header.iter().map(String::as_str).collect()));
-        s.push('\n');
-        for r in &self.rows {
-            s.push_str(&line(r.iter().map(|c| c.text.as_str()).collect()));
-            s.push('\n');
-        }
-        s
+/// The ids of the tables, in report order.
+pub const TABLE_IDS: [&str; 7] = [
+    "operations",
+    "axes",
+    "daily",
+    "summary",
+    "uncertainty_components",
+    "uncertainty",
+    "decision",
+];
+
+/// Hand every table of `a`, in report order, to `v`.
+pub fn visit(a: &Assessment, v: &mut impl Tables) {
+    let info = |id: &'static str, title: &str| TableInfo {
+        id,
+        title: title.into(),
+    };
+    v.table(
+        &info("operations", "Operations and partial exposures"),
+        &schema::assess_operations(),
+        &a.operations,
+    );
+    v.table(
+        &info(
+            "axes",
+            "Magnitudes per operation and axis (ISO 2631-1 clause 6)",
+        ),
+        &schema::assess_axes(),
+        &schema::assess_axis_rows(a),
+    );
+    v.table(
+        &info(
+            "daily",
+            &format!("Daily exposure ({:.2} h)", a.daily.exposure_time_h),
+        ),
+        &schema::assess_daily(),
+        &schema::assess_day_rows(&a.daily),
+    );
+    v.table(
+        &info("summary", "Summary"),
+        &schema::assess_summary(),
+        std::slice::from_ref(&a.daily),
+    );
+    v.table(
+        &info(
+            "uncertainty_components",
+            "Uncertainty budget (relative standard uncertainties, degrees of freedom)",
+        ),
+        &schema::assess_uncertainty_components(),
+        &schema::component_rows(a),
+    );
+    v.table(
+        &info(
+            "uncertainty",
+            "Combined and expanded uncertainty (coverage 95.45 %)",
+        ),
+        &schema::assess_uncertainty(),
+        &schema::budget_rows(a),
+    );
+    v.table(
+        &info(
+            "decision",
+            "Decision against the action and limit values (one-sided 95 %)",
+        ),
+        &schema::assess_decision(),
+        &schema::verdict_rows(a),
+    );
+}
+
+/// Text tables, each under its title.
+struct TextTables(String);
+
+impl Tables for TextTables {
+    fn table<R>(&mut self, t: &TableInfo, cols: &[Column<R>], rows: &[R]) {
+        let _ = writeln!(self.0, "{}", t.title);
+        self.0.push_str(&text::table(cols, rows));
+        self.0.push('\n');
     }
+}
+
+/// CSV text of every table, by id.
+struct CsvTables(Result<Vec<(&'static str, String)>>);
+
+impl Tables for CsvTables {
+    fn table<R>(&mut self, t: &TableInfo, cols: &[Column<R>], rows: &[R]) {
+        if let Ok(v) = &mut self.0 {
+            match csv::csv(cols, rows) {
+                Ok(s) => v.push((t.id, s)),
+                Err(e) => self.0 = Err(e),
+            }
+        }
+    }
+}
+
+/// CSV text of every table of the assessment, `(id, csv)` in report order.
+///
+/// # Errors
+/// As [`csv::csv`].
+pub fn csv_tables(a: &Assessment) -> Result<Vec<(&'static str, String)>> {
+    let mut v = CsvTables(Ok(Vec::new()));
+    visit(a, &mut v);
+    v.0
 }
 
 /// Status in plain words.
@@ -137,13 +155,6 @@ pub fn outcome_text(o: Outcome) -> &'static str {
         Outcome::Exceeds => "exceeds (95 %)",
         Outcome::CannotBeShownBelow => "cannot be shown below",
         Outcome::Below => "below (95 %)",
-    }
-}
-
-fn hours(h: Option<f64>) -> Cell {
-    Cell {
-        text: fmt_hours(h),
-        value: h,
     }
 }
 
@@ -214,239 +225,6 @@ pub fn metadata_pairs(a: &Assessment) -> Vec<(String, String)> {
     v
 }
 
-/// Every table of the assessment, in report order.
-pub fn tables(a: &Assessment) -> Vec<Table> {
-    let e = &a.daily;
-    let mut ops = Table {
-        id: "operations",
-        title: "Operations and partial exposures".into(),
-        header: [
-            "operation",
-            "source",
-            "machine",
-            "hours",
-            "duration from",
-            "measured min",
-            "representative",
-            "A8 x",
-            "A8 y",
-            "A8 z",
-            "VDV x",
-            "VDV y",
-            "VDV z",
-            "points",
-            "A8 share",
-        ]
-        .map(String::from)
-        .to_vec(),
-        rows: Vec::new(),
-    };
-    for o in &a.operations {
-        let r = &o.quality.representative;
-        ops.rows.push(vec![
-            Cell::text(&o.name),
-            Cell::text(&o.source),
-            Cell::text(o.machine.clone().unwrap_or("-".into())),
-            Cell::num(Some(o.duration_h), 2),
-            Cell::text(o.duration_source.label()),
-            Cell::num(r.measured_s.map(|s| s / 60.0), 1),
-            Cell::text(match r.met {
-                Some(true) => "yes",
-                Some(false) => "no",
-                None => "-",
-            }),
-            Cell::num(o.partial_a8.x, 3),
-            Cell::num(o.partial_a8.y, 3),
-            Cell::num(o.partial_a8.z, 3),
-            Cell::num(o.partial_vdv.x, 2),
-            Cell::num(o.partial_vdv.y, 2),
-            Cell::num(o.partial_vdv.z, 2),
-            Cell::num(Some(o.points), 0),
-            Cell::pct(o.share_a8),
-        ]);
-    }
-    let mut axes = Table {
-        id: "axes",
-        title: "Magnitudes per operation and axis (ISO 2631-1 clause 6)".into(),
-        header: [
-            "operation",
-            "axis",
-            "W",
-            "k",
-            "a_w",
-            "crest",
-            "MTVV",
-            "VDV",
-            "MTVV/a_w",
-            "VDV ratio",
-            "eVDV used",
-        ]
-        .map(String::from)
-        .to_vec(),
-        rows: Vec::new(),
-    };
-    for o in &a.operations {
-        for (ax, r) in &o.axes {
-            axes.rows.push(vec![
-                Cell::text(&o.name),
-                Cell::text(ax),
-                Cell::text(r.weighting.clone().unwrap_or("-".into())),
-                Cell::num(Some(r.k), 1),
-                Cell::num(Some(r.aw), 3),
-                Cell::num(r.crest_factor, 1),
-                Cell::num(r.mtvv, 3),
-                Cell::num(Some(r.vdv), 2),
-                Cell::num(r.mtvv_ratio, 2),
-                Cell::num(r.vdv_ratio, 2),
-                Cell::text(if r.vdv_estimated { "yes" } else { "no" }),
-            ]);
-        }
-    }
-    let l = &e.limits;
-    let daily = Table {
-        id: "daily",
-        title: format!("Daily exposure ({:.2} h)", e.exposure_time_h),
-        header: [
-            "quantity",
-            "value",
-            "unit",
-            "axis",
-            "EAV",
-            "ELV",
-            "status",
-            "time to EAV",
-            "time to ELV",
-        ]
-        .map(String::from)
-        .to_vec(),
-        rows: vec![
-            vec![
-                Cell::text("A(8)"),
-                Cell::num(Some(e.a8), 3),
-                Cell::text("m/s²"),
-                Cell::text(crate::assess::axis_name(e.a8_axis)),
-                Cell::num(Some(l.eav_a8), 2),
-                Cell::num(Some(l.elv_a8), 2),
-                Cell::text(status_text(e.a8_status)),
-                hours(e.time_to_eav_h.a8),
-                hours(e.time_to_elv_h.a8),
-            ],
-            vec![
-                Cell::text("VDV"),
-                Cell::num(Some(e.vdv), 2),
-                Cell::text("m/s^1.75"),
-                Cell::text(crate::assess::axis_name(e.vdv_axis)),
-                Cell::num(Some(l.eav_vdv), 1),
-                Cell::num(Some(l.elv_vdv), 1),
-                Cell::text(status_text(e.vdv_status)),
-                hours(e.time_to_eav_h.vdv),
-                hours(e.time_to_elv_h.vdv),
-            ],
-        ],
-    };
-    let summary = Table {
-        id: "summary",
-        title: "Summary".into(),
-        header: ["item", "value"].map(String::from).to_vec(),
-        rows: vec![
-            vec![Cell::text("status"), Cell::text(status_text(e.status))],
-            vec![
-                Cell::text("HSE exposure points"),
-                Cell::num(Some(e.points), 0),
-            ],
-            vec![
-                Cell::text("ISO 2631-1 Annex B, eq. (B.1)"),
-                Cell::text(zone_text(e.hgcz_b1)),
-            ],
-            vec![
-                Cell::text("ISO 2631-1 Annex B, eq. (B.2)"),
-                Cell::text(zone_text(e.hgcz_b2)),
-            ],
-        ],
-    };
-    let ua = &a.uncertainty.a8;
-    let uv = &a.uncertainty.vdv;
-    let mut unc = Table {
-        id: "uncertainty",
-        title: "Uncertainty budget (relative standard uncertainties)".into(),
-        header: ["component", "A(8)", "VDV"].map(String::from).to_vec(),
-        rows: Vec::new(),
-    };
-    for (name, label) in [
-        ("sampling", "sampling of the work (from the logs)"),
-        ("instrument", "instrument chain"),
-        ("position", "transducer position and coupling"),
-        ("declared", "typed-in (declared) values"),
-        ("time", "daily durations"),
-    ] {
-        unc.rows.push(vec![
-            Cell::text(label),
-            Cell::pct(ua.components[name].rel),
-            Cell::pct(uv.components[name].rel),
-        ]);
-    }
-    unc.rows.push(vec![
-        Cell::text("combined u_c"),
-        Cell::pct(ua.combined_rel),
-        Cell::pct(uv.combined_rel),
-    ]);
-    unc.rows.push(vec![
-        Cell::text("effective degrees of freedom"),
-        Cell::num(ua.effective_dof, 0),
-        Cell::num(uv.effective_dof, 0),
-    ]);
-    unc.rows.push(vec![
-        Cell::text("coverage factor k (95.45 %)"),
-        Cell::num(Some(ua.coverage_factor), 2),
-        Cell::num(Some(uv.coverage_factor), 2),
-    ]);
-    unc.rows.push(vec![
-        Cell::text("expanded uncertainty U = k u_c"),
-        Cell::num(Some(ua.expanded), 3),
-        Cell::num(Some(uv.expanded), 2),
-    ]);
-    unc.rows.push(vec![
-        Cell::text("one-sided 95 % lower bound"),
-        Cell::num(Some(ua.lower_95), 3),
-        Cell::num(Some(uv.lower_95), 2),
-    ]);
-    unc.rows.push(vec![
-        Cell::text("one-sided 95 % upper bound"),
-        Cell::num(Some(ua.upper_95), 3),
-        Cell::num(Some(uv.upper_95), 2),
-    ]);
-    let mut dec = Table {
-        id: "decision",
-        title: "Decision against the action and limit values".into(),
-        header: [
-            "limit",
-            "quantity",
-            "limit value",
-            "value",
-            "lower 95 %",
-            "upper 95 %",
-            "outcome",
-        ]
-        .map(String::from)
-        .to_vec(),
-        rows: Vec::new(),
-    };
-    for (name, d) in [("EAV", &a.decision.eav), ("ELV", &a.decision.elv)] {
-        for (q, v, dp) in [("A(8)", &d.a8, 3), ("VDV", &d.vdv, 2)] {
-            dec.rows.push(vec![
-                Cell::text(name),
-                Cell::text(q),
-                Cell::num(Some(v.limit), 2),
-                Cell::num(Some(v.value), dp),
-                Cell::num(Some(v.lower_95), dp),
-                Cell::num(Some(v.upper_95), dp),
-                Cell::text(outcome_text(v.outcome)),
-            ]);
-        }
-    }
-    vec![ops, axes, daily, summary, unc, dec]
-}
-
 /// `wbv assess --format table`.
 pub fn assessment_text(a: &Assessment) -> String {
     let mut s = String::new();
@@ -460,10 +238,9 @@ pub fn assessment_text(a: &Assessment) -> String {
         m.worker.label()
     );
     let _ = writeln!(s, "assessor {}; file {}\n", m.assessor, m.file);
-    for t in tables(a) {
-        s.push_str(&t.to_text());
-        s.push('\n');
-    }
+    let mut t = TextTables(s);
+    visit(a, &mut t);
+    let mut s = t.0;
     let _ = writeln!(s, "Decision");
     let _ = writeln!(s, "  EAV: {}", a.decision.eav.statement);
     let _ = writeln!(s, "  ELV: {}", a.decision.elv.statement);
@@ -489,14 +266,17 @@ pub fn assessment_text(a: &Assessment) -> String {
 }
 
 /// `wbv assess --format csv`: every table, each after a `# id` line.
-pub fn assessment_csv(a: &Assessment) -> String {
+///
+/// # Errors
+/// As [`csv::csv`].
+pub fn assessment_csv(a: &Assessment) -> Result<String> {
     let mut s = String::new();
-    for (i, t) in tables(a).iter().enumerate() {
+    for (i, (id, t)) in csv_tables(a)?.iter().enumerate() {
         if i > 0 {
             s.push('\n');
         }
-        let _ = writeln!(s, "# {}", t.id);
-        s.push_str(&t.to_csv());
+        let _ = writeln!(s, "# {id}");
+        s.push_str(t);
     }
-    s
+    Ok(s)
 }

@@ -1,13 +1,16 @@
 //! The assessment report (`wbv assess --report DIR`): a self-contained HTML
 //! page styled for A4 printing (running header with site, worker and date;
 //! page breaks between sections), the same content as a PDF
-//! ([`super::pdf`]), `assessment.json` and one CSV per table. Tables come
-//! from [`super::assess::tables`] and charts from
+//! ([`super::pdf`]), `assessment.json` and one CSV per table. Tables are the
+//! column schemas of [`super::assess::visit`] (through
+//! [`super::html::html_table`]) and charts come from
 //! [`super::assess_charts::figures`], so every format shows the same numbers.
 
-use super::assess::{metadata_pairs, status_text, tables, Table};
+use super::assess::{csv_tables, metadata_pairs, status_text, visit, TableInfo, Tables};
 use super::assess_charts::figures;
 use super::chart::to_svg;
+use super::html::esc;
+use super::schema::Column;
 use super::to_json;
 use crate::assess::Assessment;
 use crate::error::{Error, Result};
@@ -17,13 +20,6 @@ use std::path::{Path, PathBuf};
 
 /// Files of a report directory (besides one `<table id>.csv` per table).
 pub const REPORT_FILES: [&str; 3] = ["report.html", "report.pdf", "assessment.json"];
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
 
 const STYLE: &str = r#"<style>
 @page { size: A4; margin: 22mm 16mm 18mm 16mm; }
@@ -48,33 +44,21 @@ section { break-before: auto; } section.newpage { break-before: page; page-break
 </style>
 <script>window.wbvErrors = []; window.addEventListener('error', function (e) { window.wbvErrors.push(String(e.message)); });</script>"#;
 
-/// HTML of one table (`<table id="t-<id>">`).
-pub fn table_html(t: &Table) -> String {
-    let mut s = format!("<table id=\"t-{}\">\n<tr>", t.id);
-    for (i, h) in t.header.iter().enumerate() {
-        let _ = write!(
-            s,
-            "<th{}>{}</th>",
-            if i == 0 { " class=\"l\"" } else { "" },
-            esc(h)
-        );
+/// HTML of every table, by id: the schema's table inside `<div class="tbl" id="t-<id>">`.
+#[derive(Default)]
+struct HtmlTables(Vec<(&'static str, String)>);
+
+impl Tables for HtmlTables {
+    fn table<R>(&mut self, t: &TableInfo, cols: &[Column<R>], rows: &[R]) {
+        self.0.push((
+            t.id,
+            format!(
+                "<div class=\"tbl\" id=\"t-{}\">\n{}</div>\n",
+                t.id,
+                super::html::html_table(cols, rows)
+            ),
+        ));
     }
-    s.push_str("</tr>\n");
-    for r in &t.rows {
-        s.push_str("<tr>");
-        for (i, c) in r.iter().enumerate() {
-            let left = i == 0 || c.value.is_none();
-            let _ = write!(
-                s,
-                "<td{}>{}</td>",
-                if left { " class=\"l\"" } else { "" },
-                esc(&c.text)
-            );
-        }
-        s.push_str("</tr>\n");
-    }
-    s.push_str("</table>\n");
-    s
 }
 
 fn status_class(s: crate::exposure::Status) -> String {
@@ -91,11 +75,13 @@ fn status_class(s: crate::exposure::Status) -> String {
 pub fn render_html(a: &Assessment) -> Result<String> {
     let m = &a.assessment;
     let e = &a.daily;
-    let tabs = tables(a);
+    let mut tabs = HtmlTables::default();
+    visit(a, &mut tabs);
     let tab = |id: &str| {
-        tabs.iter()
-            .find(|t| t.id == id)
-            .map(table_html)
+        tabs.0
+            .iter()
+            .find(|t| t.0 == id)
+            .map(|t| t.1.clone())
             .unwrap_or_default()
     };
     let figs = figures(a);
@@ -203,6 +189,7 @@ pub fn render_html(a: &Assessment) -> Result<String> {
         ));
     }
     s.push_str("</section>\n<section><h2>4. Uncertainty</h2>\n");
+    s.push_str(&tab("uncertainty_components"));
     s.push_str(&tab("uncertainty"));
     let _ = writeln!(
         s,
@@ -258,8 +245,8 @@ pub fn write_report(dir: &Path, a: &Assessment) -> Result<PathBuf> {
     atomic_write_bytes(&index, html.as_bytes())?;
     atomic_write_bytes(&dir.join("report.pdf"), &pdf)?;
     atomic_write_bytes(&dir.join("assessment.json"), to_json(a)?.as_bytes())?;
-    for t in tables(a) {
-        atomic_write_bytes(&dir.join(format!("{}.csv", t.id)), t.to_csv().as_bytes())?;
+    for (id, t) in csv_tables(a)? {
+        atomic_write_bytes(&dir.join(format!("{id}.csv")), t.as_bytes())?;
     }
     Ok(index)
 }

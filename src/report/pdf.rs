@@ -1,14 +1,16 @@
 //! PDF of the assessment report, written without a browser with
 //! `pdf-writer` (a small, dependency-light PDF object writer): A4 pages, the
 //! base-14 Helvetica fonts (no embedding; text stays extractable by
-//! `pdftotext`), the tables of [`super::assess::tables`] and the vector
+//! `pdftotext`), the tables of [`super::assess::visit`] (the column schemas
+//! of [`super::schema`]) and the vector
 //! charts of [`super::assess_charts::figures`] drawn from the same display
 //! list as the HTML's SVG. A running header (site, worker, date) and a footer
 //! (page n of N) are on every page.
 
-use super::assess::{metadata_pairs, status_text, tables, Table};
+use super::assess::{metadata_pairs, status_text, visit, TableInfo, Tables};
 use super::assess_charts::{figures, slug};
 use super::chart::{text_width, Anchor, Figure, Prim, Rgb, BLACK};
+use super::schema::{Cell, Column};
 use crate::assess::Assessment;
 use pdf_writer::{Content, Finish, Name, Pdf, Rect, Ref, Str, TextStr};
 
@@ -149,11 +151,30 @@ fn text(x: f32, y: f32, size: f32, bold: bool, color: Rgb, s: &str) -> Prim {
     }
 }
 
-/// Break `s` into lines no wider than `width` at `size`.
+/// Break `s` into lines no wider than `width` at `size`: at spaces, and
+/// inside a word that is wider than a line on its own.
 pub fn wrap(s: &str, size: f32, bold: bool, width: f32) -> Vec<String> {
     let mut lines = Vec::new();
     let mut cur = String::new();
+    let mut words = Vec::new();
     for word in s.split_whitespace() {
+        if text_width(word, size, bold) <= width {
+            words.push(word.to_string());
+            continue;
+        }
+        let mut piece = String::new();
+        for c in word.chars() {
+            piece.push(c);
+            if text_width(&piece, size, bold) > width && piece.chars().count() > 1 {
+                piece.pop();
+                words.push(std::mem::take(&mut piece));
+                piece.push(c);
+            }
+        }
+        words.push(piece);
+    }
+    for word in words {
+        let word = word.as_str();
         let trial = if cur.is_empty() {
             word.to_string()
         } else {
@@ -325,9 +346,18 @@ impl Doc {
                             .map(|w| text_width(w, size, true))
                             .fold(0.0, f32::max)
                     };
+                    // text columns may wrap at spaces (numbers never)
                     let cw = rows
                         .iter()
-                        .map(|r| text_width(&r[i], size, false))
+                        .map(|r| {
+                            if whole || numeric[i] {
+                                text_width(&r[i], size, false)
+                            } else {
+                                r[i].split_whitespace()
+                                    .map(|w| text_width(w, size, false))
+                                    .fold(0.0, f32::max)
+                            }
+                        })
                         .fold(0.0, f32::max);
                     hw.max(cw) + 2.0 * pad
                 })
@@ -340,6 +370,28 @@ impl Doc {
         while n > 2 && w.iter().sum::<f32>() > BODY_W && size > 5.5 {
             size -= 0.25;
             w = widths(size, false);
+        }
+        // still too wide (a long word such as a path): the widest text
+        // columns are capped to what the others leave, and their words break
+        // inside (see `wrap`)
+        if n > 2 && w.iter().sum::<f32>() > BODY_W {
+            let mut text_w: Vec<f32> = (0..n).filter(|&i| !numeric[i]).map(|i| w[i]).collect();
+            text_w.sort_by(|a, b| b.total_cmp(a));
+            let fixed: f32 = (0..n).filter(|&i| numeric[i]).map(|i| w[i]).sum();
+            // largest cap with fixed + sum(min(w, cap)) <= BODY_W
+            let mut cap = 0.0f32;
+            for k in 1..=text_w.len() {
+                let rest: f32 = text_w[k..].iter().sum();
+                let c = (BODY_W - fixed - rest) / k as f32;
+                if k == text_w.len() || c >= text_w[k] {
+                    cap = c;
+                    break;
+                }
+            }
+            let cap = cap.max(2.0 * pad + 12.0);
+            for i in (0..n).filter(|&i| !numeric[i]) {
+                w[i] = w[i].min(cap);
+            }
         }
         let total: f32 = w.iter().sum();
         if n == 2 {
@@ -451,22 +503,8 @@ impl Doc {
         self.y += 8.0;
     }
 
-    fn data_table(&mut self, t: &Table) {
-        let rows: Vec<Vec<String>> = t
-            .rows
-            .iter()
-            .map(|r| r.iter().map(|c| c.text.clone()).collect())
-            .collect();
-        let numeric: Vec<bool> = (0..t.header.len())
-            .map(|i| {
-                i > 0
-                    && t.rows.iter().any(|r| r[i].value.is_some())
-                    && t.rows
-                        .iter()
-                        .all(|r| r[i].value.is_some() || r[i].text == "-")
-            })
-            .collect();
-        self.table(&rows, &t.header, &numeric);
+    fn data_table(&mut self, t: &Grid) {
+        self.table(&t.rows, &t.header, &t.numeric);
     }
 
     fn figure(&mut self, fig: &Figure, caption: &str) {
@@ -578,15 +616,67 @@ impl Doc {
     }
 }
 
+/// One table as laid out on the page: headers (`header [unit]`), cell texts
+/// and which columns are numeric (right-aligned).
+struct Grid {
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+    numeric: Vec<bool>,
+}
+
+/// Every table of the assessment through its column schema, by id.
+#[derive(Default)]
+struct PdfTables(Vec<(&'static str, Grid)>);
+
+impl Tables for PdfTables {
+    fn table<R>(&mut self, t: &TableInfo, cols: &[Column<R>], rows: &[R]) {
+        let cells: Vec<Vec<Cell>> = rows
+            .iter()
+            .map(|r| cols.iter().map(|c| (c.value)(r)).collect())
+            .collect();
+        let header = cols
+            .iter()
+            .map(|c| {
+                if c.unit.is_empty() {
+                    c.header.to_string()
+                } else {
+                    format!("{} [{}]", c.header, c.unit)
+                }
+            })
+            .collect();
+        // as the text table: numeric when every cell is a number or missing
+        let numeric = (0..cols.len())
+            .map(|j| {
+                cells
+                    .iter()
+                    .all(|r| matches!(r[j], Cell::Num { .. } | Cell::Int(_) | Cell::Missing(_)))
+            })
+            .collect();
+        let rows = cells
+            .iter()
+            .map(|r| r.iter().map(Cell::text).collect())
+            .collect();
+        self.0.push((
+            t.id,
+            Grid {
+                header,
+                rows,
+                numeric,
+            },
+        ));
+    }
+}
+
 /// The PDF report: the same sections, tables and charts as the HTML.
 pub fn render_pdf(a: &Assessment) -> Vec<u8> {
     let m = &a.assessment;
     let e = &a.daily;
-    let tabs = tables(a);
+    let mut tabs = PdfTables::default();
+    visit(a, &mut tabs);
     let figs = figures(a);
     let mut d = Doc::new((m.site.clone(), m.worker.label(), m.date.clone()));
     let tab = |d: &mut Doc, id: &str| {
-        if let Some(t) = tabs.iter().find(|t| t.id == id) {
+        if let Some((_, t)) = tabs.0.iter().find(|t| t.0 == id) {
             d.data_table(t);
         }
     };
@@ -754,6 +844,7 @@ pub fn render_pdf(a: &Assessment) -> Vec<u8> {
     }
 
     d.heading("4. Uncertainty", 12.5);
+    tab(&mut d, "uncertainty_components");
     tab(&mut d, "uncertainty");
     d.para(
         &format!(

@@ -461,3 +461,385 @@ pub fn transmissibility_points<'a>() -> Vec<Column<(&'a Curve, &'a Point)>> {
         }),
     ]
 }
+
+// ------------------------------------------------ exposure assessment (`wbv assess`)
+//
+// The tables of the assessment report ([`super::assess`]): text table, CSV,
+// HTML and PDF all walk these columns. Keys are the JSON spelling of the
+// field (nested fields joined with `_`, e.g. `partial_a8_z` for
+// `partial_a8.z`); words in tables are the plain-language ones of the report.
+
+use crate::assess::uncertainty::{Budget, Outcome};
+use crate::assess::{Assessment, OpAxis, OperationResult, Verdict};
+
+/// The serde spelling of an enum value (its JSON text).
+fn serde_key<T: serde::Serialize>(v: &T) -> String {
+    serde_json::to_value(v)
+        .ok()
+        .and_then(|v| v.as_str().map(String::from))
+        .unwrap_or_default()
+}
+
+/// An enum cell: serde spelling in CSV, `label` in tables.
+fn labelled<T: serde::Serialize>(v: &T, label: &str) -> Cell {
+    Cell::Enum {
+        key: serde_key(v),
+        label: label.into(),
+    }
+}
+
+fn opt_text(s: Option<&str>) -> Cell {
+    s.map_or(Cell::Missing("-"), text)
+}
+
+/// Operations of an assessment: one row per operation.
+pub fn assess_operations() -> Vec<Column<OperationResult>> {
+    vec![
+        Column::new("name", "operation", "", |o| text(&o.name)),
+        Column::new("source", "source", "", |o| text(&o.source)),
+        Column::new("machine", "machine", "", |o| opt_text(o.machine.as_deref())),
+        Column::new("duration_h", "hours", "h", |o| Cell::num(o.duration_h, 2)),
+        Column::new("duration_source", "duration from", "", |o| {
+            labelled(&o.duration_source, o.duration_source.label())
+        }),
+        Column::new("measured_s", "measured", "s", |o| {
+            Cell::opt(o.quality.representative.measured_s, 0)
+        }),
+        Column::new("required_s", "representative from", "s", |o| {
+            Cell::num(o.quality.representative.required_s, 0)
+        }),
+        Column::new("met", "representative", "", |o| {
+            o.quality
+                .representative
+                .met
+                .map_or(Cell::Missing("-"), Cell::Flag)
+        }),
+        Column::new("partial_a8_x", "A8 x", "m/s^2", |o| {
+            Cell::opt(o.partial_a8.x, 3)
+        }),
+        Column::new("partial_a8_y", "A8 y", "m/s^2", |o| {
+            Cell::opt(o.partial_a8.y, 3)
+        }),
+        Column::new("partial_a8_z", "A8 z", "m/s^2", |o| {
+            Cell::opt(o.partial_a8.z, 3)
+        }),
+        Column::new("partial_vdv_x", "VDV x", "m/s^1.75", |o| {
+            Cell::opt(o.partial_vdv.x, 2)
+        }),
+        Column::new("partial_vdv_y", "VDV y", "m/s^1.75", |o| {
+            Cell::opt(o.partial_vdv.y, 2)
+        }),
+        Column::new("partial_vdv_z", "VDV z", "m/s^1.75", |o| {
+            Cell::opt(o.partial_vdv.z, 2)
+        }),
+        Column::new("points", "points", "", |o| Cell::num(o.points, 0)),
+        Column::new("share_a8", "A8 share", "", |o| Cell::num(o.share_a8, 3)),
+        Column::new("share_vdv", "VDV share", "", |o| Cell::num(o.share_vdv, 3)),
+    ]
+}
+
+/// One row of the assessment's magnitudes table: one axis of one operation.
+pub struct AssessAxisRow<'a> {
+    pub operation: &'a str,
+    pub axis: &'a str,
+    pub r: &'a OpAxis,
+}
+
+/// The rows of the magnitudes table: every axis of every operation.
+pub fn assess_axis_rows(a: &Assessment) -> Vec<AssessAxisRow<'_>> {
+    a.operations
+        .iter()
+        .flat_map(|o| {
+            o.axes.iter().map(move |(ax, r)| AssessAxisRow {
+                operation: &o.name,
+                axis: ax,
+                r,
+            })
+        })
+        .collect()
+}
+
+/// Magnitudes per operation and axis (ISO 2631-1 clause 6).
+pub fn assess_axes<'a>() -> Vec<Column<AssessAxisRow<'a>>> {
+    vec![
+        Column::new("operation", "operation", "", |r| text(r.operation)),
+        Column::new("axis", "axis", "", |r| text(r.axis)),
+        Column::new("weighting", "W", "", |r| opt_text(r.r.weighting.as_deref())),
+        Column::new("k", "k", "", |r| Cell::num(r.r.k, 1)),
+        Column::new("aw", "a_w", "m/s^2", |r| Cell::num(r.r.aw, 3)),
+        Column::new("crest_factor", "crest", "", |r| {
+            Cell::opt(r.r.crest_factor, 1)
+        }),
+        Column::new("mtvv", "MTVV", "m/s^2", |r| Cell::opt(r.r.mtvv, 3)),
+        Column::new("vdv", "VDV", "m/s^1.75", |r| Cell::num(r.r.vdv, 2)),
+        Column::new("mtvv_ratio", "MTVV/a_w", "", |r| {
+            Cell::opt(r.r.mtvv_ratio, 2)
+        }),
+        Column::new("vdv_ratio", "VDV ratio", "", |r| {
+            Cell::opt(r.r.vdv_ratio, 2)
+        }),
+        Column::new("vdv_estimated", "eVDV used", "", |r| {
+            Cell::Flag(r.r.vdv_estimated)
+        }),
+    ]
+}
+
+/// One row of the day's exposure table: A(8) (`vdv` false) or VDV.
+pub struct AssessDayRow<'a> {
+    pub vdv: bool,
+    pub e: &'a Exposure,
+}
+
+/// The rows of the day's exposure table: A(8), then VDV.
+pub fn assess_day_rows(e: &Exposure) -> Vec<AssessDayRow<'_>> {
+    vec![
+        AssessDayRow { vdv: false, e },
+        AssessDayRow { vdv: true, e },
+    ]
+}
+
+fn pick<T: Copy>(r: &AssessDayRow<'_>, a8: T, vdv: T) -> T {
+    if r.vdv {
+        vdv
+    } else {
+        a8
+    }
+}
+
+/// The day's A(8) and VDV against the EAV and ELV (2002/44/EC Article 3).
+pub fn assess_daily<'a>() -> Vec<Column<AssessDayRow<'a>>> {
+    vec![
+        Column::new("quantity", "quantity", "", |r| Cell::Enum {
+            key: pick(r, "a8", "vdv").into(),
+            label: pick(r, "A(8)", "VDV").into(),
+        }),
+        Column::new("value", "value", "", |r| {
+            Cell::num(pick(r, r.e.a8, r.e.vdv), pick(r, 3, 2))
+        }),
+        Column::new("unit", "unit", "", |r| text(pick(r, "m/s^2", "m/s^1.75"))),
+        Column::new("axis", "axis", "", |r| {
+            Cell::axis(pick(r, r.e.a8_axis, r.e.vdv_axis))
+        }),
+        Column::new("eav", "EAV", "", |r| {
+            let l = &r.e.limits;
+            Cell::num(pick(r, l.eav_a8, l.eav_vdv), pick(r, 2, 1))
+        }),
+        Column::new("elv", "ELV", "", |r| {
+            let l = &r.e.limits;
+            Cell::num(pick(r, l.elv_a8, l.elv_vdv), pick(r, 2, 1))
+        }),
+        Column::new("status", "status", "", |r| {
+            let s = pick(r, r.e.a8_status, r.e.vdv_status);
+            labelled(&s, super::assess::status_text(s))
+        }),
+        Column::new("time_to_eav_h", "time to EAV", "h", |r| {
+            let t = &r.e.time_to_eav_h;
+            Cell::hours(pick(r, t.a8, t.vdv))
+        }),
+        Column::new("time_to_elv_h", "time to ELV", "h", |r| {
+            let t = &r.e.time_to_elv_h;
+            Cell::hours(pick(r, t.a8, t.vdv))
+        }),
+    ]
+}
+
+/// Summary of the day: one row (status, HSE points, ISO 2631-1 Annex B zones).
+pub fn assess_summary() -> Vec<Column<Exposure>> {
+    fn zone_plain(z: HealthZone) -> Cell {
+        labelled(&z, super::assess::zone_text(z))
+    }
+    vec![
+        Column::new("exposure_time_h", "exposure time", "h", |e| {
+            Cell::num(e.exposure_time_h, 2)
+        }),
+        Column::new("status", "status", "", |e| {
+            labelled(&e.status, super::assess::status_text(e.status))
+        }),
+        Column::new("points", "HSE exposure points", "", |e| {
+            Cell::num(e.points, 0)
+        }),
+        Column::new("hgcz_b1", "Annex B, eq. (B.1)", "", |e| {
+            zone_plain(e.hgcz_b1)
+        }),
+        Column::new("hgcz_b2", "Annex B, eq. (B.2)", "", |e| {
+            zone_plain(e.hgcz_b2)
+        }),
+    ]
+}
+
+/// The uncertainty components in report order, with their plain names.
+pub const UNCERTAINTY_COMPONENTS: [(&str, &str); 5] = [
+    ("sampling", "sampling of the work (from the logs)"),
+    ("instrument", "instrument chain"),
+    ("position", "transducer position and coupling"),
+    ("declared", "typed-in (declared) values"),
+    ("time", "daily durations"),
+];
+
+/// One row of the uncertainty budget: one component for A(8) and VDV.
+pub struct ComponentRow<'a> {
+    pub name: &'static str,
+    pub label: &'static str,
+    pub a8: &'a Budget,
+    pub vdv: &'a Budget,
+}
+
+/// The rows of the uncertainty budget: the components both budgets hold.
+pub fn component_rows(a: &Assessment) -> Vec<ComponentRow<'_>> {
+    let (a8, vdv) = (&a.uncertainty.a8, &a.uncertainty.vdv);
+    UNCERTAINTY_COMPONENTS
+        .iter()
+        .filter(|(n, _)| a8.components.contains_key(*n) && vdv.components.contains_key(*n))
+        .map(|&(name, label)| ComponentRow {
+            name,
+            label,
+            a8,
+            vdv,
+        })
+        .collect()
+}
+
+fn component(b: &Budget, name: &str) -> (f64, Option<f64>) {
+    b.components
+        .get(name)
+        .map_or((f64::NAN, None), |c| (c.rel, c.dof))
+}
+
+/// Uncertainty budget (ISO/TS 22704 approach, GUM): relative standard
+/// uncertainty and degrees of freedom of each component.
+pub fn assess_uncertainty_components<'a>() -> Vec<Column<ComponentRow<'a>>> {
+    vec![
+        Column::new("component", "component", "", |r| Cell::Enum {
+            key: r.name.into(),
+            label: r.label.into(),
+        }),
+        Column::new("a8_rel", "A(8) u rel.", "", |r| {
+            Cell::num(component(r.a8, r.name).0, 3)
+        }),
+        Column::new("a8_dof", "A(8) dof", "", |r| {
+            Cell::opt(component(r.a8, r.name).1, 0)
+        }),
+        Column::new("vdv_rel", "VDV u rel.", "", |r| {
+            Cell::num(component(r.vdv, r.name).0, 3)
+        }),
+        Column::new("vdv_dof", "VDV dof", "", |r| {
+            Cell::opt(component(r.vdv, r.name).1, 0)
+        }),
+    ]
+}
+
+/// One row of the combined uncertainty: A(8) (`vdv` false) or VDV.
+pub struct BudgetRow<'a> {
+    pub vdv: bool,
+    pub b: &'a Budget,
+}
+
+/// The rows of the combined uncertainty: A(8), then VDV.
+pub fn budget_rows(a: &Assessment) -> Vec<BudgetRow<'_>> {
+    vec![
+        BudgetRow {
+            vdv: false,
+            b: &a.uncertainty.a8,
+        },
+        BudgetRow {
+            vdv: true,
+            b: &a.uncertainty.vdv,
+        },
+    ]
+}
+
+/// Combined and expanded uncertainty of the day's values (GUM 5.1.2, 6.2).
+pub fn assess_uncertainty<'a>() -> Vec<Column<BudgetRow<'a>>> {
+    fn dp(r: &BudgetRow<'_>) -> usize {
+        if r.vdv {
+            2
+        } else {
+            3
+        }
+    }
+    vec![
+        Column::new("quantity", "quantity", "", |r| Cell::Enum {
+            key: if r.vdv { "vdv" } else { "a8" }.into(),
+            label: if r.vdv { "VDV" } else { "A(8)" }.into(),
+        }),
+        Column::new("value", "value", "", |r| Cell::num(r.b.value, dp(r))),
+        Column::new("combined_rel", "u_c rel.", "", |r| {
+            Cell::num(r.b.combined_rel, 3)
+        }),
+        Column::new("combined", "u_c", "", |r| {
+            Cell::num(r.b.combined, dp(r) + 1)
+        }),
+        Column::new("effective_dof", "effective dof", "", |r| {
+            Cell::opt(r.b.effective_dof, 0)
+        }),
+        Column::new("coverage_factor", "k (95.45 %)", "", |r| {
+            Cell::num(r.b.coverage_factor, 2)
+        }),
+        Column::new("expanded", "U = k u_c", "", |r| {
+            Cell::num(r.b.expanded, dp(r))
+        }),
+        Column::new("lower_95", "lower 95 %", "", |r| {
+            Cell::num(r.b.lower_95, dp(r))
+        }),
+        Column::new("upper_95", "upper 95 %", "", |r| {
+            Cell::num(r.b.upper_95, dp(r))
+        }),
+    ]
+}
+
+/// One row of the decision table: a daily value against a limit.
+pub struct VerdictRow<'a> {
+    /// `eav` or `elv`.
+    pub against: &'static str,
+    /// `a8` or `vdv`.
+    pub quantity: &'static str,
+    pub v: &'a Verdict,
+}
+
+/// The rows of the decision table: A(8) and VDV against the EAV, then the ELV.
+pub fn verdict_rows(a: &Assessment) -> Vec<VerdictRow<'_>> {
+    let d = &a.decision;
+    [("eav", &d.eav), ("elv", &d.elv)]
+        .into_iter()
+        .flat_map(|(against, l)| {
+            [("a8", &l.a8), ("vdv", &l.vdv)].map(|(quantity, v)| VerdictRow {
+                against,
+                quantity,
+                v,
+            })
+        })
+        .collect()
+}
+
+/// Decision against the action and limit values at 95 % one-sided confidence.
+pub fn assess_decision<'a>() -> Vec<Column<VerdictRow<'a>>> {
+    fn dp(r: &VerdictRow<'_>) -> usize {
+        if r.quantity == "vdv" {
+            2
+        } else {
+            3
+        }
+    }
+    fn outcome(o: Outcome) -> Cell {
+        labelled(&o, super::assess::outcome_text(o))
+    }
+    vec![
+        Column::new("against", "limit", "", |r| Cell::Enum {
+            key: r.against.into(),
+            label: r.against.to_uppercase(),
+        }),
+        Column::new("quantity", "quantity", "", |r| Cell::Enum {
+            key: r.quantity.into(),
+            label: if r.quantity == "vdv" { "VDV" } else { "A(8)" }.into(),
+        }),
+        Column::new("limit", "limit value", "", |r| Cell::num(r.v.limit, 2)),
+        Column::new("value", "value", "", |r| Cell::num(r.v.value, dp(r))),
+        Column::new("lower_95", "lower 95 %", "", |r| {
+            Cell::num(r.v.lower_95, dp(r))
+        }),
+        Column::new("upper_95", "upper 95 %", "", |r| {
+            Cell::num(r.v.upper_95, dp(r))
+        }),
+        Column::new("outcome", "outcome", "", |r| outcome(r.v.outcome)),
+    ]
+}
