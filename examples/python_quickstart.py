@@ -73,6 +73,18 @@ top = wbv.seat_response(cab["z"], 500.0, "qzs", 80.0)
 print("seat-top z r.m.s.", top["z"].std().round(3), "floor", cab["z"].std().round(3))
 
 # %% [markdown]
+# ## 6. A measured seat: ISO 10326-1 SEAT and a calibrated model (`wbv seat-test`)
+
+# %%
+st = wbv.seat_test(log="profiles/logs/seat-pair.csv", floor_z="floor_z", seat_z="seat_z")
+print("SEAT z", round(st["seat_factor"]["z"], 3), "VDV ratio z", round(st["vdv_ratio"]["z"], 3))
+# the same pair as numpy arrays from your own pipeline (fs needed), with a fit
+floor, seat = np.loadtxt("profiles/logs/seat-pair.csv", delimiter=",", skiprows=1,
+                         usecols=(1, 2), unpack=True)
+fit = wbv.seat_test(floor, seat, fs=200.0, fit="universal", mass=78, restarts=2)["fit"]
+print("fitted NRMSE", round(fit["nrmse"], 3), "converged", fit["converged"])
+
+# %% [markdown]
 # ## Errors are exceptions with the CLI's message and the place in the file
 
 # %%

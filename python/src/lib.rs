@@ -7,6 +7,7 @@
 mod convert;
 mod error;
 mod options;
+mod seat_test;
 mod source;
 
 use convert::to_py;
@@ -29,7 +30,7 @@ use wbv::signal::{CsvSource, Source};
 type Axes<'a> = [Option<PyReadonlyArray1<'a, f64>>; 3];
 
 /// Borrowed views of the axis arrays, checked for equal length.
-fn views<'a>(axes: &'a Axes<'_>) -> PyResult<[Option<ArrayView1<'a, f64>>; 3]> {
+pub(crate) fn views<'a>(axes: &'a Axes<'_>) -> PyResult<[Option<ArrayView1<'a, f64>>; 3]> {
     let v = [0, 1, 2].map(|i| axes[i].as_ref().map(|a| a.as_array()));
     let lens: Vec<usize> = v.iter().flatten().map(|a| a.len()).collect();
     if lens.is_empty() {
@@ -55,43 +56,51 @@ fn analyze_log(
     wbv::analysis::analyze_csv(&mut src, opts, None).py_err()
 }
 
-/// ISO 2631-1 evaluation of in-memory axes (each a 1-D float64 array or None).
-#[pyfunction]
-#[pyo3(signature = (x, y, z, fs, /, **options))]
-fn analyze_arrays<'py>(
-    py: Python<'py>,
-    x: Option<PyReadonlyArray1<'py, f64>>,
-    y: Option<PyReadonlyArray1<'py, f64>>,
-    z: Option<PyReadonlyArray1<'py, f64>>,
-    fs: f64,
-    options: Option<&Bound<'py, PyDict>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let mut kw = Kwargs::new(py, options)?;
-    let eval: EvalOpts = kw.take()?;
-    kw.finish()?;
-    let opts = eval.options(eval.exposure_s()?)?;
-    let axes = [x, y, z];
-    let v = views(&axes)?;
-    let a = py
-        .detach(move || analyze_source(&mut ViewSource::new(v, fs), &opts, None))
-        .py_err()?;
-    to_py(py, &a)
+/// A record given to a function: a CSV log, or in-memory axes (x, y, z,
+/// each a 1-D float64 array or None where not recorded).
+#[derive(FromPyObject)]
+pub(crate) enum Input<'py> {
+    Path(PathBuf),
+    Axes(
+        Option<PyReadonlyArray1<'py, f64>>,
+        Option<PyReadonlyArray1<'py, f64>>,
+        Option<PyReadonlyArray1<'py, f64>>,
+    ),
 }
 
-/// ISO 2631-1 evaluation of a CSV log, as `wbv analyze PATH`.
+/// The sample rate of array input (required there).
+pub(crate) fn array_rate(fs: Option<f64>) -> PyResult<f64> {
+    fs.ok_or_else(|| option_error("fs (sample rate, Hz) is required for array input"))
+}
+
+/// ISO 2631-1 evaluation of a CSV log (`wbv analyze PATH`) or of in-memory axes.
 #[pyfunction]
-#[pyo3(signature = (path, /, **options))]
-fn analyze_path<'py>(
+#[pyo3(signature = (input, fs, /, **options))]
+fn analyze<'py>(
     py: Python<'py>,
-    path: PathBuf,
+    input: Input<'py>,
+    fs: Option<f64>,
     options: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let mut kw = Kwargs::new(py, options)?;
-    let read: ReadOpts = kw.take()?;
-    let eval: EvalOpts = kw.take()?;
+    let read: Option<ReadOpts> = match input {
+        Input::Path(_) => Some(kw.take()?),
+        Input::Axes(..) => None,
+    };
+    let opts = kw.take::<EvalOpts>()?.analysis()?;
     kw.finish()?;
-    let opts = eval.options(eval.exposure_s()?)?;
-    let a = py.detach(|| analyze_log(&path, &read, &opts))?;
+    let a = match input {
+        Input::Path(path) => {
+            let read = read.unwrap_or_default();
+            py.detach(|| analyze_log(&path, &read, &opts))?
+        }
+        Input::Axes(x, y, z) => {
+            let axes = [x, y, z];
+            let (v, fs) = (views(&axes)?, array_rate(fs)?);
+            py.detach(move || analyze_source(&mut ViewSource::new(v, fs), &opts, None))
+                .py_err()?
+        }
+    };
     to_py(py, &a)
 }
 
@@ -214,14 +223,28 @@ enum Floor<'a> {
     Synthetic,
 }
 
-fn compare_any<'py>(
+/// Retrofit comparison on a floor log (CSV), in-memory floor axes, or (input
+/// None) a synthetic floor (terrain= or profile=), as `wbv compare`.
+#[pyfunction]
+#[pyo3(signature = (input, fs, /, **options))]
+fn compare<'py>(
     py: Python<'py>,
-    floor: Floor<'_>,
+    input: Option<Input<'py>>,
+    fs: Option<f64>,
     options: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let axes;
+    let floor = match input {
+        None => Floor::Synthetic,
+        Some(Input::Path(p)) => Floor::Path(p),
+        Some(Input::Axes(x, y, z)) => {
+            axes = [x, y, z];
+            Floor::Arrays(views(&axes)?, array_rate(fs)?)
+        }
+    };
     let mut kw = Kwargs::new(py, options)?;
     let c: CompareOpts = kw.take()?;
-    let eval: EvalOpts = kw.take()?;
+    let analysis = kw.take::<EvalOpts>()?.analysis()?;
     let read: Option<ReadOpts> = match floor {
         Floor::Path(_) => Some(kw.take()?),
         _ => None,
@@ -231,7 +254,6 @@ fn compare_any<'py>(
         _ => None,
     };
     kw.finish()?;
-    let analysis = eval.options(eval.exposure_s()?)?;
     let cmp = py.detach(move || -> PyResult<_> {
         let opts = CompareOptions {
             seats: c
@@ -277,42 +299,6 @@ fn compare_any<'py>(
         compare_source(src.as_mut(), &opts, None).py_err()
     })?;
     to_py(py, &cmp)
-}
-
-/// Retrofit comparison on in-memory floor axes.
-#[pyfunction]
-#[pyo3(signature = (x, y, z, fs, /, **options))]
-fn compare_arrays<'py>(
-    py: Python<'py>,
-    x: Option<PyReadonlyArray1<'py, f64>>,
-    y: Option<PyReadonlyArray1<'py, f64>>,
-    z: Option<PyReadonlyArray1<'py, f64>>,
-    fs: f64,
-    options: Option<&Bound<'py, PyDict>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let axes = [x, y, z];
-    compare_any(py, Floor::Arrays(views(&axes)?, fs), options)
-}
-
-/// Retrofit comparison on a floor log (CSV).
-#[pyfunction]
-#[pyo3(signature = (path, /, **options))]
-fn compare_path<'py>(
-    py: Python<'py>,
-    path: PathBuf,
-    options: Option<&Bound<'py, PyDict>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    compare_any(py, Floor::Path(path), options)
-}
-
-/// Retrofit comparison on a synthetic floor (terrain= or profile=).
-#[pyfunction]
-#[pyo3(signature = (**options))]
-fn compare_synthetic<'py>(
-    py: Python<'py>,
-    options: Option<&Bound<'py, PyDict>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    compare_any(py, Floor::Synthetic, options)
 }
 
 /// Seat-top vertical acceleration for a cab-floor vertical acceleration.
@@ -568,13 +554,11 @@ fn version() -> &'static str {
 #[pymodule]
 fn _wbv(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("WbvError", m.py().get_type::<WbvError>())?;
-    m.add_function(wrap_pyfunction!(analyze_arrays, m)?)?;
-    m.add_function(wrap_pyfunction!(analyze_path, m)?)?;
+    m.add_function(wrap_pyfunction!(analyze, m)?)?;
     m.add_function(wrap_pyfunction!(daily, m)?)?;
-    m.add_function(wrap_pyfunction!(compare_arrays, m)?)?;
-    m.add_function(wrap_pyfunction!(compare_path, m)?)?;
-    m.add_function(wrap_pyfunction!(compare_synthetic, m)?)?;
+    m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add_function(wrap_pyfunction!(seat_response, m)?)?;
+    m.add_function(wrap_pyfunction!(seat_test::seat_test, m)?)?;
     m.add_function(wrap_pyfunction!(terrain, m)?)?;
     m.add_function(wrap_pyfunction!(fleet_plan, m)?)?;
     m.add_function(wrap_pyfunction!(fleet_task, m)?)?;

@@ -14,7 +14,7 @@ use wbv::signal::{Axis, ColumnSpec, CsvOptions, Units};
 use wbv::weighting::Weighting;
 
 /// How to read a log (`wbv analyze` reader flags).
-#[derive(Debug, Default, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize)]
 #[serde(default)]
 pub struct ReadOpts {
     /// `--rate`: sample rate, Hz.
@@ -149,6 +149,11 @@ impl EvalOpts {
             o.k[a.parse::<Axis>().py_err()?.index()] = k;
         }
         Ok(o)
+    }
+
+    /// Library options with the `exposure_time` option.
+    pub fn analysis(&self) -> PyResult<AnalysisOptions> {
+        self.options(self.exposure_s()?)
     }
 
     /// `exposure_time` in seconds.

@@ -5,6 +5,8 @@ import json
 import math
 import os
 import subprocess
+import threading
+import time
 from pathlib import Path
 
 import numpy as np
@@ -72,3 +74,27 @@ def assert_same(py, cli, tol=1e-12, path="$", skip=()):
         assert math.isclose(py, cli, rel_tol=tol, abs_tol=tol), f"{path}: {py!r} != CLI {cli!r}"
     else:
         raise AssertionError(f"{path}: unexpected CLI value {cli!r}")
+
+
+def assert_releases_gil(call):
+    """Run `call()` in a thread while the main thread ticks every 1 ms: with
+    the GIL held by the call the main thread would get a tick or two at most.
+    Returns the call's result."""
+    span = {}
+
+    def work():
+        span["start"] = time.perf_counter()
+        span["result"] = call()
+        span["end"] = time.perf_counter()
+
+    t = threading.Thread(target=work)
+    ticks = []
+    t.start()
+    while t.is_alive():
+        ticks.append(time.perf_counter())
+        time.sleep(0.001)
+    t.join()
+    during = [x for x in ticks if span["start"] < x < span["end"]]
+    assert span["end"] - span["start"] > 0.05, "call too short to tell"
+    assert len(during) >= 10, f"{len(during)} ticks during {span['end'] - span['start']:.2f} s"
+    return span["result"]

@@ -2,13 +2,12 @@
 
 import datetime
 import threading
-import time
 
 import numpy as np
 import pytest
 
 import wbv
-from conftest import CORPUS, LOGS
+from conftest import CORPUS, LOGS, assert_releases_gil
 
 FS = 500.0
 
@@ -135,24 +134,7 @@ def test_gil_released_during_analysis():
     """While one thread analyses a long record, the main thread keeps running
     Python code (it could not if the call held the GIL)."""
     acc = np.random.default_rng(2).normal(size=(int(FS * 4 * 3600), 3))  # 4 h, 3 axes
-    span = {}
-
-    def work():
-        span["start"] = time.perf_counter()
-        wbv.analyze(acc, FS)
-        span["end"] = time.perf_counter()
-
-    t = threading.Thread(target=work)
-    ticks = []
-    t.start()
-    while t.is_alive():
-        ticks.append(time.perf_counter())
-        time.sleep(0.001)
-    t.join()
-    during = [x for x in ticks if span["start"] < x < span["end"]]
-    assert span["end"] - span["start"] > 0.05, "record too short to tell"
-    # with the GIL held the main thread would get at most a tick or two
-    assert len(during) >= 10, f"{len(during)} ticks during {span['end'] - span['start']:.2f} s"
+    assert_releases_gil(lambda: wbv.analyze(acc, FS))
 
 
 def test_threads_give_identical_results():

@@ -43,6 +43,7 @@ __all__ = [
     "daily",
     "compare",
     "seat_response",
+    "seat_test",
     "terrain",
     "fleet",
     "fleet_plan",
@@ -140,6 +141,17 @@ def _is_path(data: Any) -> bool:
     return isinstance(data, (str, bytes, _os.PathLike))
 
 
+def _record(data: Any, fs: Optional[float], opts: dict) -> Tuple[Any, Optional[float], dict]:
+    """The core's (input, fs, options) for a path (``fs`` is then the CLI's
+    ``--rate``) or array input (the axes as a tuple of 1-D views)."""
+    if _is_path(data):
+        if fs is not None:
+            opts["rate"] = fs
+        return _os.fsdecode(data), None, opts
+    axes, rate = _axes(data, fs)
+    return tuple(axes), rate, opts
+
+
 def analyze(data: Any, fs: Optional[float] = None, **options: Any) -> dict:
     """ISO 2631-1 evaluation of one record: a_w, VDV, MTVV, crest factor per
     axis, vector sums, daily A(8) and VDV against the 2002/44/EC EAV/ELV.
@@ -169,13 +181,8 @@ def analyze(data: Any, fs: Optional[float] = None, **options: Any) -> dict:
         >>> r = wbv.analyze(acc_nx3, fs=1000.0, history=True)
         >>> r["axes"]["z"]["running_rms_1s"]   # numpy array, one value per second
     """
-    opts = _options(options)
-    if _is_path(data):
-        if fs is not None:
-            opts["rate"] = fs
-        return _wbv.analyze_path(_os.fsdecode(data), **opts)
-    (x, y, z), rate = _axes(data, fs)
-    return _wbv.analyze_arrays(x, y, z, rate, **opts)
+    record, rate, opts = _record(data, fs, _options(options))
+    return _wbv.analyze(record, rate, **opts)
 
 
 def _plain(v: Any) -> Any:
@@ -259,13 +266,9 @@ def compare(data: Any = None, fs: Optional[float] = None, **options: Any) -> dic
     if "duration" in opts and opts["duration"] is not None:
         opts["duration"] = _duration(opts["duration"])
     if data is None:
-        return _wbv.compare_synthetic(**opts)
-    if _is_path(data):
-        if fs is not None:
-            opts["rate"] = fs
-        return _wbv.compare_path(_os.fsdecode(data), **opts)
-    (x, y, z), rate = _axes(data, fs)
-    return _wbv.compare_arrays(x, y, z, rate, **opts)
+        return _wbv.compare(None, None, **opts)
+    record, rate, opts = _record(data, fs, opts)
+    return _wbv.compare(record, rate, **opts)
 
 
 def seat_response(
@@ -293,6 +296,96 @@ def seat_response(
     if z.ndim != 1:
         raise WbvError(f"floor_z: expected a 1-D array, got shape {z.shape}")
     return _wbv.seat_response(z, float(fs), _os.fspath(seat), float(mass_kg), preload)
+
+
+def _position(data: Any, fs: Optional[float]) -> Any:
+    """One position of a seat-test run: a path (str) or a tuple of axes."""
+    if _is_path(data):
+        return _os.fsdecode(data)
+    (x, y, z), _ = _axes(data, fs)
+    return (x, y, z)
+
+
+def _runs(v: Any) -> list:
+    """A single position or a list of positions (several runs)."""
+    if v is None:
+        return []
+    if isinstance(v, (list, tuple)) and v and (
+        _is_path(v[0]) or isinstance(v[0], (Mapping, _np.ndarray))
+    ):
+        return list(v)
+    return [v]
+
+
+def seat_test(
+    floor: Any = None,
+    seat: Any = None,
+    fs: Optional[float] = None,
+    *,
+    log: Any = None,
+    **options: Any,
+) -> dict:
+    """ISO 10326-1 seat test of a measured floor + seat-pad pair: SEAT
+    (a_w,seat / a_w,floor, Wk z, Wd x/y) and VDV ratio per axis, the H1
+    transmissibility with its coherence and resonance, the recorder delay
+    between the logs, and (with ``fit=``) a seat model calibrated to the
+    pair. Same as ``wbv seat-test ... --format json``.
+
+    ``floor`` and ``seat``: each a CSV log path (read with the CLI's reader
+    options), an ``n x 3`` array, a 1-D z array or a dict of axes (m/s^2,
+    then ``fs`` is required); a list of them is several runs, paired in
+    order. Or ``log=`` a CSV (or list of CSVs) holding both positions, with
+    ``floor_z=`` and ``seat_z=`` naming the columns (``floor_x``/``seat_x``,
+    ``floor_y``/``seat_y`` where recorded). For paths, ``fs`` is ``--rate``.
+
+    Options (the CLI's flags, ``-`` as ``_``): the reader options of
+    :func:`analyze` for paths, ``floor_x``/``floor_y``/``floor_z`` and
+    ``seat_x``/``seat_y``/``seat_z`` (columns per position), the evaluation
+    options of :func:`analyze`; ``resolution`` (Hz, default 0.1), ``window``
+    (``"hann"``, ``"hamming"``), ``min_coherence`` (0.8), ``max_lag`` (s,
+    0.1); calibration: ``fit`` (a preset topology such as ``"universal"`` or
+    a seat TOML), ``mass`` (kg, required with ``fit``), ``fit_out`` (write
+    the calibrated seat TOML; an error if the fit did not converge),
+    ``free`` (list of parameters to fit), ``fit_seconds`` (120),
+    ``fit_segment`` (20), ``restarts`` (4), ``max_iters`` (400).
+
+    Example::
+
+        >>> r = wbv.seat_test(log="profiles/logs/seat-pair.csv",
+        ...                   floor_z="floor_z", seat_z="seat_z")
+        >>> round(r["seat_factor"]["z"], 3)
+        0.862
+        >>> floor, seat = np.loadtxt("profiles/logs/seat-pair.csv", delimiter=",",
+        ...                          skiprows=1, usecols=(1, 2), unpack=True)
+        >>> r = wbv.seat_test(floor, seat, fs=200.0, fit="universal", mass=78)
+        >>> r["fit"]["parameters"]
+    """
+    if options.get("exposure_time") is not None:
+        raise WbvError(
+            "exposure_time does not apply to a seat test (SEAT and the VDV ratio are ratios of "
+            "the two positions over the record; the daily values use the 8 h reference)"
+        )
+    opts = _options(options)
+    for key in ("floor_x", "floor_y", "floor_z", "seat_x", "seat_y", "seat_z"):
+        if key in opts:
+            opts[key] = _column(opts[key])
+    if isinstance(opts.get("free"), str):
+        opts["free"] = [p for p in opts["free"].split(",") if p.strip()]
+    if isinstance(opts.get("fit_out"), _os.PathLike):
+        opts["fit_out"] = _os.fspath(opts["fit_out"])
+    floors, seats = _runs(floor), _runs(seat)
+    if len(floors) != len(seats):
+        raise WbvError(
+            f"{len(floors)} floor inputs but {len(seats)} seat inputs: give one seat per floor "
+            "(runs pair up in order)"
+        )
+    logs = [_os.fsdecode(p) for p in _runs(log)]
+    paths_only = all(_is_path(p) for p in floors + seats)
+    if fs is not None and paths_only:
+        opts["rate"] = fs
+        fs = None
+    runs = [(_position(f, fs), _position(s, fs)) for f, s in zip(floors, seats)]
+    return _wbv.seat_test(runs, logs, None if fs is None else float(fs), **opts)
 
 
 def terrain(**options: Any) -> dict:

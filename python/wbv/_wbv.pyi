@@ -1,11 +1,13 @@
 """Compiled core of wbv (Rust, PyO3). Use the wrappers in `wbv` instead."""
 
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
 
 Array = npt.NDArray[np.float64]
+# a record: a CSV path, or the x, y, z arrays (None where not recorded)
+Record = Union[str, Tuple[Optional[Array], Optional[Array], Optional[Array]]]
 
 class WbvError(ValueError):
     kind: Optional[str]
@@ -14,18 +16,18 @@ class WbvError(ValueError):
     column: Optional[int]
     fixes: List[str]
 
-def analyze_arrays(
-    x: Optional[Array], y: Optional[Array], z: Optional[Array], fs: float, /, **options: Any
-) -> Dict[str, Any]: ...
-def analyze_path(path: str, /, **options: Any) -> Dict[str, Any]: ...
+def analyze(input: Record, fs: Optional[float], /, **options: Any) -> Dict[str, Any]: ...
 def daily(operations: Sequence[Tuple[str, Optional[str], str]], /, **options: Any) -> Dict[str, Any]: ...
-def compare_arrays(
-    x: Optional[Array], y: Optional[Array], z: Optional[Array], fs: float, /, **options: Any
-) -> Dict[str, Any]: ...
-def compare_path(path: str, /, **options: Any) -> Dict[str, Any]: ...
-def compare_synthetic(**options: Any) -> Dict[str, Any]: ...
+def compare(input: Optional[Record], fs: Optional[float], /, **options: Any) -> Dict[str, Any]: ...
 def seat_response(
     floor_z: Array, fs: float, seat: str, mass_kg: float, preload: str = "tuned"
+) -> Dict[str, Any]: ...
+def seat_test(
+    runs: Sequence[Tuple[Record, Record]],
+    logs: Sequence[str],
+    fs: Optional[float],
+    /,
+    **options: Any,
 ) -> Dict[str, Any]: ...
 def terrain(**options: Any) -> Dict[str, Any]: ...
 def fleet_plan(path: str) -> List[Dict[str, Any]]: ...
