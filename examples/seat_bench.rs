@@ -90,7 +90,7 @@ fn main() {
     let mut out = vec![0.0; BLOCK];
     for name in SeatModel::preset_names() {
         let model = SeatModel::preset(name).expect("preset");
-        let n = if *name == "qzs" {
+        let n = if name == "qzs" {
             n_long
         } else {
             n_long.min((600.0 * FS_HZ) as usize)

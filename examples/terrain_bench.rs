@@ -111,7 +111,7 @@ fn main() -> wbv::Result<()> {
         let mut src = cab_source(&spec, &veh, csv_hours * 3600.0, fs, 1)?;
         let meta = src.metadata();
         let t3 = Instant::now();
-        wbv::terrain::write_cab_csv(&mut src, &path, &meta, None)?;
+        wbv::terrain::write_cab_csv(&mut src, &path, &meta, &mut |_| {})?;
         let w = t3.elapsed().as_secs_f64();
         let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
         let rows = csv_hours * 3600.0 * fs;

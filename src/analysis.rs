@@ -632,13 +632,10 @@ impl AnalysisSink {
         let mut axes = BTreeMap::new();
         for (i, chain) in self.chains.iter().enumerate() {
             let Some(chain) = chain else { continue };
-            let metrics = chain.acc.finish(opts.running).map_err(|e| match e {
-                Error::Input { message, .. } => Error::Input {
-                    path: Some(input.path.clone().into()),
-                    message,
-                },
-                other => other,
-            })?;
+            let metrics = chain
+                .acc
+                .finish(opts.running)
+                .map_err(|e| e.in_file(input.path.clone()))?;
             let w = opts.weightings[i];
 
             let spectrum = chain.spectrum.as_ref().map(|s| s.finish(w));

@@ -98,6 +98,8 @@ pub enum Fix {
     MaxAccel,
     /// Save the file again as UTF-8 text.
     ResaveUtf8,
+    /// Shorten the running r.m.s. integration time τ (ISO 2631-1 6.3.2).
+    ShorterTau,
 }
 
 impl Fix {
@@ -118,6 +120,7 @@ impl Fix {
             Fix::Delimiter => "name the column delimiter".into(),
             Fix::MaxAccel => "raise the acceleration plausibility bound".into(),
             Fix::ResaveUtf8 => "save the file again as UTF-8 text".into(),
+            Fix::ShorterTau => "use a shorter running r.m.s. integration time".into(),
         }
     }
 }
@@ -167,6 +170,22 @@ impl Error {
         }
     }
 
+    /// The same error naming `path` if it is an [`Error::Input`] (also
+    /// inside [`Error::Fixable`]); other errors unchanged.
+    pub fn in_file(self, path: impl Into<PathBuf>) -> Self {
+        match self {
+            Error::Input { message, .. } => Error::Input {
+                path: Some(path.into()),
+                message,
+            },
+            Error::Fixable { error, fixes } => Error::Fixable {
+                error: Box::new(error.in_file(path)),
+                fixes,
+            },
+            other => other,
+        }
+    }
+
     /// Shorthand for [`Error::Config`].
     pub fn config(
         source_name: impl Into<String>,
@@ -203,7 +222,9 @@ pub(crate) fn line_col(text: &str, at: usize) -> (u64, usize) {
 
 /// A TOML syntax / unknown-key / type error of file `path` (text `text`) as
 /// [`Error::Parse`] with line and column; an error at the very end points at
-/// the last line (no column). One mapper for the fleet and assessment files.
+/// the last line (no column), an error without a position at line 1. The
+/// one mapper for every TOML file wbv reads: seats, terrains, vehicles,
+/// fleets and assessments.
 pub(crate) fn toml_parse_error(e: &toml::de::Error, text: &str, path: &std::path::Path) -> Error {
     let (line, column) = e
         .span()
@@ -216,11 +237,15 @@ pub(crate) fn toml_parse_error(e: &toml::de::Error, text: &str, path: &std::path
                 (l, Some(c))
             }
         })
-        .unwrap_or((0, None));
+        .unwrap_or((1, None));
+    let message = match e.message() {
+        "" => "invalid TOML syntax".to_string(),
+        m => m.to_string(),
+    };
     Error::Parse {
         path: path.to_path_buf(),
         line,
         column,
-        message: crate::terrain::iso8608::toml_message(e),
+        message,
     }
 }

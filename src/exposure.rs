@@ -309,7 +309,7 @@ impl Operation {
 }
 
 /// How several operations are combined (CVWR Schedule 2 / 2002/44/EC Annex B).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum CombinationRule {
     /// Combine each axis over the operations, then take the highest axis.

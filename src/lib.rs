@@ -44,6 +44,7 @@ pub mod fleet;
 pub mod fleet_batch;
 pub mod metrics;
 pub mod output;
+pub mod presets;
 pub mod report;
 pub mod seat;
 pub mod seat_test;
@@ -54,3 +55,8 @@ pub mod terrain;
 pub mod weighting;
 
 pub use error::{Error, Fix, Result};
+
+/// Standard acceleration of gravity, m/s^2 (3rd CGPM, 1901; ISO 80000-3).
+/// The one value used for unit conversion (g), the operator's weight on the
+/// seat and the gravity component of a tilted vehicle.
+pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;

@@ -412,7 +412,7 @@ fn same_seed_same_bytes_different_seed_differs_and_block_size_irrelevant() {
             .unwrap()
             .with_block_len(block);
         let meta = s.metadata();
-        wbv::terrain::write_cab_csv(&mut s, &p, &meta, None).unwrap();
+        wbv::terrain::write_cab_csv(&mut s, &p, &meta, &mut |_| {}).unwrap();
         std::fs::read(&p).unwrap()
     };
     let a = write("a.csv", 1, 8192);

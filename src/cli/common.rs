@@ -47,6 +47,7 @@ pub fn cli_fix(f: &wbv::Fix) -> String {
         Fix::Delimiter => "--delimiter whitespace (or comma, semicolon, tab)".into(),
         Fix::MaxAccel => "--max-accel 100g to raise the bound if the value is real".into(),
         Fix::ResaveUtf8 => "save the file again as UTF-8 text".into(),
+        Fix::ShorterTau => "a shorter --tau SECONDS".into(),
         other => other.describe(),
     }
 }
@@ -64,6 +65,16 @@ pub fn cli_error(e: wbv::Error) -> anyhow::Error {
 pub fn stderr_is_tty() -> bool {
     use std::io::IsTerminal;
     std::io::stderr().is_terminal()
+}
+
+/// A progress callback for the library's streaming writers: advances `pb`
+/// (if any) by the samples of each block.
+pub fn advance(pb: &Option<indicatif::ProgressBar>) -> impl FnMut(u64) + '_ {
+    move |n| {
+        if let Some(pb) = pb {
+            pb.inc(n);
+        }
+    }
 }
 
 /// Progress on stderr, only when it is a TTY: a bar over `total` samples

@@ -36,14 +36,33 @@ pub struct Args {
     #[command(flatten)]
     pub eval: EvalArgs,
     /// Combination rule: per-axis then highest axis (2002/44/EC, CVWR), or dominant axis per operation.
-    #[arg(long, value_enum, default_value_t = CombinationRule::PerAxis)]
-    pub rule: CombinationRule,
+    #[arg(long, value_enum, default_value_t = RuleArg::PerAxis)]
+    pub rule: RuleArg,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
     /// Write the report to PATH (atomically) instead of stdout.
     #[arg(short, long, value_name = "PATH")]
     pub output: Option<PathBuf>,
+}
+
+/// The combination rule on the command line (the library's
+/// [`CombinationRule`] carries no CLI types).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum RuleArg {
+    /// Combine each axis over the operations, then take the highest axis.
+    PerAxis,
+    /// Take each operation's dominant axis, then combine those values.
+    DominantPerOperation,
+}
+
+impl From<RuleArg> for CombinationRule {
+    fn from(r: RuleArg) -> CombinationRule {
+        match r {
+            RuleArg::PerAxis => CombinationRule::PerAxis,
+            RuleArg::DominantPerOperation => CombinationRule::DominantPerOperation,
+        }
+    }
 }
 
 fn load_operation(spec: &str, args: &Args) -> anyhow::Result<wbv::exposure::Operation> {
@@ -105,7 +124,7 @@ fn parse_aw(spec: &str) -> anyhow::Result<([Option<f64>; 3], f64)> {
 
 /// The assessment report of the day (`--report`), as `wbv assess` without a file.
 fn write_report(dir: &std::path::Path, args: &Args) -> anyhow::Result<()> {
-    if args.rule != CombinationRule::PerAxis {
+    if args.rule != RuleArg::PerAxis {
         anyhow::bail!("--report combines by the per-axis rule of 2002/44/EC and CVWR 2005: drop --rule, or leave out --report");
     }
     let mut specs = Vec::new();
@@ -156,7 +175,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         write_report(dir, &args)?;
     }
     let limits = args.eval.options(8.0 * 3600.0)?.limits;
-    let day = exposure::daily(&ops, args.rule, limits)?;
+    let day = exposure::daily(&ops, args.rule.into(), limits)?;
     let text = match args.format {
         Format::Json => wbv::report::to_json(&day)?,
         Format::Table => wbv::report::daily_table(&day),

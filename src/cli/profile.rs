@@ -1,6 +1,6 @@
 //! `wbv profile`: laboratory seat-test inputs (ISO 7096 EM, ISO 5007 AG), sines, sweeps.
 
-use super::common::progress_bar;
+use super::common::{advance, progress_bar};
 use anyhow::Context;
 use std::path::PathBuf;
 use wbv::terrain::{LabClass, LabSource};
@@ -128,7 +128,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         meta.push(("amplitude_mm".into(), args.amplitude_mm.to_string()));
     }
     let pb = progress_bar(Some(src.total_samples()), "profile");
-    wbv::terrain::write_cab_csv(&mut src, &out, &meta, pb.as_ref())
+    wbv::terrain::write_cab_csv(&mut src, &out, &meta, &mut advance(&pb))
         .with_context(|| format!("writing {}", out.display()))?;
     if let Some(pb) = pb {
         pb.finish_and_clear();

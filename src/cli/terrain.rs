@@ -1,6 +1,6 @@
 //! `wbv terrain`: cab-floor acceleration from ISO 8608 terrain and a vehicle model.
 
-use super::common::{progress_bar, OutPath};
+use super::common::{advance, progress_bar, OutPath};
 use anyhow::Context;
 use std::path::PathBuf;
 use wbv::terrain::{CabSource, TerrainSpec, Vehicle};
@@ -130,10 +130,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let road_out: OutPath = args.road_out.clone();
     match &road_out {
         Some(road) => {
-            wbv::terrain::write_cab_and_road_csv(&mut src, &out, road, &meta, pb.as_ref())
+            wbv::terrain::write_cab_and_road_csv(&mut src, &out, road, &meta, &mut advance(&pb))
                 .with_context(|| format!("writing {} and {}", out.display(), road.display()))?
         }
-        None => wbv::terrain::write_cab_csv(&mut src, &out, &meta, pb.as_ref())
+        None => wbv::terrain::write_cab_csv(&mut src, &out, &meta, &mut advance(&pb))
             .with_context(|| format!("writing {}", out.display()))?,
     }
     if let Some(pb) = pb {

@@ -347,10 +347,11 @@ impl AxisAccumulator {
         }
         if self.n < n_tau {
             return Err(crate::Error::input(format!(
-                "record of {:.3} s is shorter than the {:.3} s integration time of the running r.m.s. (MTVV, ISO 2631-1 eq. (2)); use a longer record or a shorter --tau",
+                "record of {:.3} s is shorter than the {:.3} s integration time of the running r.m.s. (MTVV, ISO 2631-1 eq. (2)); use a longer record",
                 self.n as f64 / self.fs,
                 n_tau as f64 / self.fs
-            )));
+            ))
+            .with_fixes(vec![crate::Fix::ShorterTau]));
         }
         let n = self.n as f64;
         let dt = 1.0 / self.fs;

@@ -143,7 +143,7 @@ pub fn analysis_table(a: &Analysis) -> String {
         if r.weighting_max_deviation_db > 0.5 {
             let _ = writeln!(
                 s,
-                "  warning: {axis}: the digital {} deviates up to {:.2} dB from ISO 2631-1 Annex A at this rate; use --method fft",
+                "  warning: {axis}: the digital {} deviates up to {:.2} dB from ISO 2631-1 Annex A at this rate; use the FFT weighting method (method fft)",
                 r.weighting, r.weighting_max_deviation_db
             );
         }

@@ -32,12 +32,12 @@
 
 pub mod retrofit;
 
-use crate::error::{Error, Result};
+use crate::error::{toml_parse_error, Error, Result};
+use crate::presets::Presets;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// Standard gravity (m/s^2, ISO 80000-3).
-pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
+pub use crate::STANDARD_GRAVITY_M_S2;
 
 /// How the static preload follows the operator mass (paper Fig. 17).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -459,34 +459,30 @@ pub struct FitSpec {
     pub free: Vec<String>,
 }
 
-/// Names of the built-in presets.
-const PRESETS: &[(&str, &str)] = &[
-    (
-        "universal",
-        include_str!("../../profiles/seats/universal.toml"),
-    ),
-    (
-        "qzs-cushion",
-        include_str!("../../profiles/seats/qzs-cushion.toml"),
-    ),
-    (
-        "stock-foam",
-        include_str!("../../profiles/seats/stock-foam.toml"),
-    ),
-    ("qzs", include_str!("../../profiles/seats/qzs.toml")),
-    (
-        "damped-qzs",
-        include_str!("../../profiles/seats/damped-qzs.toml"),
-    ),
-];
-
-const PRESET_NAMES: &[&str] = &[
-    "universal",
-    "qzs-cushion",
-    "stock-foam",
-    "qzs",
-    "damped-qzs",
-];
+/// The built-in seat presets (`profiles/seats/*.toml`).
+pub const PRESETS: Presets = Presets::new(
+    "seat",
+    "profiles/seats",
+    &[
+        (
+            "universal",
+            include_str!("../../profiles/seats/universal.toml"),
+        ),
+        (
+            "qzs-cushion",
+            include_str!("../../profiles/seats/qzs-cushion.toml"),
+        ),
+        (
+            "stock-foam",
+            include_str!("../../profiles/seats/stock-foam.toml"),
+        ),
+        ("qzs", include_str!("../../profiles/seats/qzs.toml")),
+        (
+            "damped-qzs",
+            include_str!("../../profiles/seats/damped-qzs.toml"),
+        ),
+    ],
+);
 
 /// Stages of a model in integration order.
 #[derive(Debug, Clone, Copy)]
@@ -507,21 +503,13 @@ impl SeatModel {
     /// # Errors
     /// [`Error::Unknown`] listing the valid names.
     pub fn preset(name: &str) -> Result<SeatModel> {
-        let text = PRESETS
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map(|(_, t)| *t)
-            .ok_or_else(|| Error::Unknown {
-                what: "seat".into(),
-                name: name.into(),
-                valid: PRESET_NAMES.iter().map(|s| s.to_string()).collect(),
-            })?;
+        let (name, text) = PRESETS.get(name)?;
         Self::from_toml_str(text, &format!("preset `{name}`"))
     }
 
     /// Names of the built-in presets.
-    pub fn preset_names() -> &'static [&'static str] {
-        PRESET_NAMES
+    pub fn preset_names() -> Vec<&'static str> {
+        PRESETS.names()
     }
 
     /// Load a model from a TOML file (schema: see `profiles/seats/*.toml`).
@@ -537,29 +525,11 @@ impl SeatModel {
     }
 
     /// Parse and validate a model from TOML text; `source_name` is used in
-    /// error messages.
+    /// error messages (as the path of an [`Error::Parse`] for TOML syntax,
+    /// unknown keys and wrong types, with line and column).
     pub fn from_toml_str(text: &str, source_name: &str) -> Result<SeatModel> {
-        let model: SeatModel = toml::from_str(text).map_err(|e| {
-            let msg = match e.message() {
-                "" => "invalid TOML syntax".to_string(),
-                m => m.to_string(),
-            };
-            let field = msg
-                .split('`')
-                .nth(1)
-                .map(str::to_string)
-                .unwrap_or_else(|| "(document)".into());
-            let loc = e
-                .span()
-                .map(|s| {
-                    let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
-                    // an error at the very end points at the last line
-                    let line = line.min(text.trim_end_matches('\n').matches('\n').count() + 1);
-                    format!(" (line {line})")
-                })
-                .unwrap_or_default();
-            Error::config(source_name, field, format!("{msg}{loc}"))
-        })?;
+        let model: SeatModel =
+            toml::from_str(text).map_err(|e| toml_parse_error(&e, text, Path::new(source_name)))?;
         model.validate(source_name)?;
         Ok(model)
     }
@@ -783,7 +753,7 @@ mod tests {
     fn all_presets_load() {
         for n in SeatModel::preset_names() {
             let m = SeatModel::preset(n).unwrap();
-            assert_eq!(m.name(), *n);
+            assert_eq!(m.name(), n);
         }
     }
 

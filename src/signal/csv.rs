@@ -46,8 +46,7 @@ use std::fs::File;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
-/// Standard acceleration of gravity, m/s^2 (3rd CGPM, 1901; ISO 80000-3).
-pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
+pub use crate::STANDARD_GRAVITY_M_S2;
 
 /// Largest allowed relative deviation of one time step from the nominal step.
 pub const JITTER_TOLERANCE: f64 = 0.01;

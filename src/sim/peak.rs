@@ -89,7 +89,7 @@ impl std::fmt::Display for Peak {
             }
             Peak::AtSweepEdge { freq_hz, tr } => write!(
                 f,
-                "maximum at the sweep edge ({freq_hz:.2} Hz, tr {tr:.3}): the resonance may lie outside, extend --freqs"
+                "maximum at the sweep edge ({freq_hz:.2} Hz, tr {tr:.3}): the resonance may lie outside, extend the sweep's frequency range"
             ),
             Peak::Stuck { up_to_hz } => {
                 write!(f, "no resonance: stuck (tr = 1) up to {up_to_hz:.2} Hz")
@@ -152,7 +152,7 @@ mod tests {
                 tr: 3.0
             }
         );
-        assert!(lo.peak().to_string().contains("extend --freqs"));
+        assert!(lo.peak().to_string().contains("extend the sweep"));
         let hi = curve(&[(0.5, 1.0), (1.0, 1.2), (2.0, 1.5)]);
         assert!(matches!(hi.peak(), Peak::AtSweepEdge { freq_hz, .. } if freq_hz == 2.0));
     }

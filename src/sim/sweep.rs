@@ -24,12 +24,9 @@ pub const ATTENUATION_EPS: f64 = 1e-6;
 /// Upper limit of RK4 steps per excitation cycle in sweeps.
 pub const MAX_STEPS_PER_CYCLE: usize = 200_000;
 
-/// Frequencies of the paper's Table A1 (Hz).
-pub const TABLE_A1_FREQS_HZ: [f64; 42] = [
-    0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8, 1.9, 2.0, 2.1, 2.2, 2.3,
-    2.4, 2.5, 2.6, 2.7, 2.8, 2.9, 3.0, 3.1, 3.2, 3.3, 3.4, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 7.0,
-    7.5, 8.0, 8.5, 9.0,
-];
+/// Frequencies of the paper's Table A1 (Hz): the one table, kept with the
+/// Table A1 accelerations in [`crate::terrain::lab`].
+pub use crate::terrain::lab::TABLE_A1_FREQUENCIES_HZ as TABLE_A1_FREQS_HZ;
 
 /// Solution method of a sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -11,7 +11,8 @@
 //! limits* are twice these values. Using the upper limit as the class value is
 //! a common mistake in public generators: it makes every road 3 dB too rough.
 
-use crate::error::{Error, Result};
+use crate::error::{toml_parse_error, Error, Result};
+use crate::presets::{Presets, Resolved};
 use serde::Deserialize;
 use std::path::Path;
 
@@ -150,27 +151,31 @@ pub struct TerrainSpec {
     pub source: String,
 }
 
-/// A built-in preset file: (name, TOML text).
-const PRESETS: &[(&str, &str)] = &[
-    ("asphalt", include_str!("../../terrain/asphalt.toml")),
-    (
-        "gravel-road",
-        include_str!("../../terrain/gravel-road.toml"),
-    ),
-    ("farm-track", include_str!("../../terrain/farm-track.toml")),
-    (
-        "grass-field",
-        include_str!("../../terrain/grass-field.toml"),
-    ),
-    (
-        "stubble-field",
-        include_str!("../../terrain/stubble-field.toml"),
-    ),
-    (
-        "ploughed-field",
-        include_str!("../../terrain/ploughed-field.toml"),
-    ),
-];
+/// The built-in terrain presets (`terrain/*.toml`).
+pub const PRESETS: Presets = Presets::new(
+    "terrain preset",
+    "terrain",
+    &[
+        ("asphalt", include_str!("../../terrain/asphalt.toml")),
+        (
+            "gravel-road",
+            include_str!("../../terrain/gravel-road.toml"),
+        ),
+        ("farm-track", include_str!("../../terrain/farm-track.toml")),
+        (
+            "grass-field",
+            include_str!("../../terrain/grass-field.toml"),
+        ),
+        (
+            "stubble-field",
+            include_str!("../../terrain/stubble-field.toml"),
+        ),
+        (
+            "ploughed-field",
+            include_str!("../../terrain/ploughed-field.toml"),
+        ),
+    ],
+);
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -186,49 +191,6 @@ struct PresetFile {
     n_max_cycles_per_m: Option<f64>,
     #[serde(default)]
     source: String,
-}
-
-/// Convert a `toml` deserialisation error into [`Error::Parse`] with a line
-/// and column computed from its byte span.
-pub(crate) fn toml_error(path: &Path, text: &str, e: toml::de::Error) -> Error {
-    let (line, column) = match e.span() {
-        Some(span) => {
-            let before = &text[..span.start.min(text.len())];
-            let line = before.matches('\n').count() as u64 + 1;
-            // an error at the very end points at the last line
-            let last = text.trim_end_matches('\n').matches('\n').count() as u64 + 1;
-            if line > last {
-                return Error::Parse {
-                    path: path.to_path_buf(),
-                    line: last,
-                    column: None,
-                    message: toml_message(&e),
-                };
-            }
-            let col = before
-                .rsplit('\n')
-                .next()
-                .map(|l| l.chars().count())
-                .unwrap_or(0)
-                + 1;
-            (line, Some(col))
-        }
-        None => (1, None),
-    };
-    Error::Parse {
-        path: path.to_path_buf(),
-        line,
-        column,
-        message: toml_message(&e),
-    }
-}
-
-/// The TOML error text (some syntax errors come without one).
-pub(crate) fn toml_message(e: &toml::de::Error) -> String {
-    match e.message() {
-        "" => "invalid TOML syntax".to_string(),
-        m => m.to_string(),
-    }
 }
 
 impl TerrainSpec {
@@ -248,7 +210,7 @@ impl TerrainSpec {
             n_max: None,
             source: "ISO 8608:2016 Table 1 (class geometric mean)".into(),
         };
-        spec.validate("--class")?;
+        spec.validate(&format!("ISO 8608 class {c}"))?;
         Ok(spec)
     }
 
@@ -272,7 +234,7 @@ impl TerrainSpec {
 
     /// Names of the built-in presets (files `terrain/*.toml`).
     pub fn preset_names() -> Vec<String> {
-        PRESETS.iter().map(|(n, _)| n.to_string()).collect()
+        PRESETS.names().iter().map(|n| n.to_string()).collect()
     }
 
     /// A built-in preset by name (case-insensitive), or a preset TOML file if
@@ -282,19 +244,12 @@ impl TerrainSpec {
     /// [`Error::Unknown`] listing the valid names; errors of
     /// [`TerrainSpec::from_toml_file`] for a path.
     pub fn preset(name: &str) -> Result<TerrainSpec> {
-        let key = name.trim().to_ascii_lowercase();
-        if let Some((n, text)) = PRESETS.iter().find(|(n, _)| *n == key) {
-            return Self::from_toml_str(text, Path::new(&format!("terrain/{n}.toml")));
+        match PRESETS.resolve(name)? {
+            Resolved::Builtin { name, text } => {
+                Self::from_toml_str(text, Path::new(&PRESETS.origin(name)))
+            }
+            Resolved::File(p) => Self::from_toml_file(p),
         }
-        let p = Path::new(name);
-        if p.is_file() {
-            return Self::from_toml_file(p);
-        }
-        Err(Error::Unknown {
-            what: "terrain preset".into(),
-            name: name.into(),
-            valid: Self::preset_names(),
-        })
     }
 
     /// Load a terrain preset TOML file (format of `terrain/*.toml`).
@@ -312,7 +267,7 @@ impl TerrainSpec {
     /// # Errors
     /// As [`TerrainSpec::from_toml_file`].
     pub fn from_toml_str(text: &str, path: &Path) -> Result<TerrainSpec> {
-        let f: PresetFile = toml::from_str(text).map_err(|e| toml_error(path, text, e))?;
+        let f: PresetFile = toml::from_str(text).map_err(|e| toml_parse_error(&e, text, path))?;
         let src = path.display().to_string();
         let roughness = match (&f.class, f.gd_n0_m3) {
             (Some(c), None) => {
@@ -359,7 +314,8 @@ impl TerrainSpec {
     /// [`Error::Config`] if the speed is not positive and finite.
     pub fn with_speed(mut self, speed_kmh: f64) -> Result<TerrainSpec> {
         self.speed_kmh = speed_kmh;
-        self.validate("--speed-kmh")?;
+        let src = format!("terrain `{}` at {} km/h", self.name, self.speed_kmh);
+        self.validate(&src)?;
         Ok(self)
     }
 

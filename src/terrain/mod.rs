@@ -150,8 +150,9 @@ fn write_rows(
 
 /// Stream a source to a `time,x,y,z` CSV (m/s^2, time in s) through
 /// [`atomic_write`], preceded by `# key: value` metadata lines. Absent axes
-/// are written as 0. Memory is one block. `progress` is advanced by the number
-/// of samples written.
+/// are written as 0. Memory is one block. `progress` is called with the number
+/// of samples of each block written (a front end's progress bar; `&mut |_| {}`
+/// for none).
 ///
 /// # Errors
 /// [`Error::Io`] naming `path`; errors of the source; [`Error::Input`] if the
@@ -160,7 +161,7 @@ pub fn write_cab_csv(
     source: &mut dyn Source,
     path: &Path,
     metadata: &[(String, String)],
-    progress: Option<&indicatif::ProgressBar>,
+    progress: &mut dyn FnMut(u64),
 ) -> Result<()> {
     let fs = source.sample_rate();
     atomic_write(path, |w| {
@@ -169,9 +170,7 @@ pub fn write_cab_csv(
         let mut line = Vec::with_capacity(1 << 16);
         while source.next_block(&mut block)? {
             write_rows(w, path, &block, fs, &mut line)?;
-            if let Some(pb) = progress {
-                pb.inc(block.len() as u64);
-            }
+            progress(block.len() as u64);
         }
         Ok(())
     })
@@ -188,7 +187,7 @@ pub fn write_cab_and_road_csv(
     cab_path: &Path,
     road_path: &Path,
     metadata: &[(String, String)],
-    progress: Option<&indicatif::ProgressBar>,
+    progress: &mut dyn FnMut(u64),
 ) -> Result<()> {
     let fs = source.sample_rate();
     let dx = source.distance_step_m();
@@ -222,9 +221,7 @@ pub fn write_cab_and_road_csv(
                     rline.push(b'\n');
                 }
                 wr.write_all(&rline).map_err(io_err(road_path))?;
-                if let Some(pb) = progress {
-                    pb.inc(block.len() as u64);
-                }
+                progress(block.len() as u64);
             }
             Ok(())
         })

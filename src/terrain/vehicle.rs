@@ -48,26 +48,29 @@
 //! The frequency response [`Vehicle::response`] solves the 2x2 complex system
 //! exactly; the cab generator uses it directly (see [`crate::terrain::cab`]).
 
-use crate::error::{Error, Result};
-use crate::terrain::iso8608::toml_error;
+use crate::error::{toml_parse_error, Error, Result};
+use crate::presets::{Presets, Resolved};
 use rustfft::num_complex::Complex64;
 use serde::Deserialize;
 use std::f64::consts::PI;
 use std::path::Path;
 
-/// Standard acceleration of gravity, m/s^2 (ISO 80000-3).
-pub const G_M_S2: f64 = 9.80665;
+use crate::STANDARD_GRAVITY_M_S2;
 
 const DEFAULT_TRACTOR: &str = include_str!("../../terrain/vehicles/medium-tractor.toml");
 
-/// Built-in vehicle files: (name, TOML text).
-const BUILTIN: &[(&str, &str)] = &[
-    ("medium-tractor", DEFAULT_TRACTOR),
-    (
-        "large-tractor",
-        include_str!("../../terrain/vehicles/large-tractor.toml"),
-    ),
-];
+/// The built-in vehicles (`terrain/vehicles/*.toml`).
+pub const BUILTIN: Presets = Presets::new(
+    "vehicle",
+    "terrain/vehicles",
+    &[
+        ("medium-tractor", DEFAULT_TRACTOR),
+        (
+            "large-tractor",
+            include_str!("../../terrain/vehicles/large-tractor.toml"),
+        ),
+    ],
+);
 
 /// Parameters of the pitch-plane vehicle model (SI units).
 #[derive(Debug, Clone, PartialEq)]
@@ -194,7 +197,7 @@ impl Vehicle {
 
     /// Names of the built-in vehicles (`terrain/vehicles/*.toml`).
     pub fn builtin_names() -> Vec<String> {
-        BUILTIN.iter().map(|(n, _)| n.to_string()).collect()
+        BUILTIN.names().iter().map(|n| n.to_string()).collect()
     }
 
     /// A built-in vehicle by name, or a vehicle TOML file if `name` is a path
@@ -204,19 +207,12 @@ impl Vehicle {
     /// [`Error::Unknown`] listing the built-in names; errors of
     /// [`Vehicle::from_toml_file`] for a path.
     pub fn named(name: &str) -> Result<Vehicle> {
-        let key = name.trim().to_ascii_lowercase();
-        if let Some((n, text)) = BUILTIN.iter().find(|(n, _)| *n == key) {
-            return Self::from_toml_str(text, Path::new(&format!("terrain/vehicles/{n}.toml")));
+        match BUILTIN.resolve(name)? {
+            Resolved::Builtin { name, text } => {
+                Self::from_toml_str(text, Path::new(&BUILTIN.origin(name)))
+            }
+            Resolved::File(p) => Self::from_toml_file(p),
         }
-        let p = Path::new(name);
-        if p.is_file() {
-            return Self::from_toml_file(p);
-        }
-        Err(Error::Unknown {
-            what: "vehicle".into(),
-            name: name.into(),
-            valid: Self::builtin_names(),
-        })
     }
 
     /// Load a vehicle TOML file (format of `terrain/vehicles/*.toml`).
@@ -235,7 +231,7 @@ impl Vehicle {
     /// # Errors
     /// As [`Vehicle::from_toml_file`].
     pub fn from_toml_str(text: &str, path: &Path) -> Result<Vehicle> {
-        let f: VehicleFile = toml::from_str(text).map_err(|e| toml_error(path, text, e))?;
+        let f: VehicleFile = toml::from_str(text).map_err(|e| toml_parse_error(&e, text, path))?;
         let _ = f.description;
         let v = Vehicle {
             name: f.name,
@@ -416,7 +412,11 @@ impl Vehicle {
         let delay = Complex64::from_polar(1.0, -w * self.wheelbase_m / speed_m_s);
         let (z, th) = self.body_response(f, Complex64::new(ef, 0.0), delay * er);
         let az = -(w * w) * (z + th * self.seat_ahead_of_cg_m);
-        let tilt = if self.gravity_tilt { G_M_S2 } else { 0.0 };
+        let tilt = if self.gravity_tilt {
+            STANDARD_GRAVITY_M_S2
+        } else {
+            0.0
+        };
         let ax = th * (w * w * self.seat_height_above_cg_m + tilt);
         let phi = self.roll_response(f, Complex64::new(ef, 0.0), delay * er);
         let ay = phi * (w * w * self.seat_height_above_cg_m + tilt);
