@@ -684,8 +684,27 @@ pub fn compare_source(
     seat_opts.shocks = (fs > MIN_SAMPLE_RATE_HZ).then_some(scenario);
     let mut floor_sink = AnalysisSink::new(fs, present, &opts.analysis)?;
     let mut jobs = build_jobs(opts, &seat_opts, fs)?;
-    // Pipelined: while the jobs simulate block k on the pool, this thread
-    // analyses the floor of block k and reads or generates block k + 1.
+    stream(source, &mut jobs, &mut floor_sink, progress)?;
+    let samples = floor_sink.samples();
+    let input = InputInfo::new(source.label(), fs, samples);
+    let floor = floor_sink.finish(input)?;
+    let results = jobs
+        .into_iter()
+        .map(|job| seat_result(job, opts, &seat_opts, &ids, &floor))
+        .collect::<Result<Vec<_>>>()?;
+    assemble(opts, ids, baseline, floor, results, scenario)
+}
+
+/// Pipelined streaming: while the jobs simulate block k on the pool, this
+/// thread analyses the floor of block k and reads or generates block k + 1.
+/// Memory is two blocks whatever the record length.
+fn stream(
+    source: &mut dyn Source,
+    jobs: &mut [Job],
+    floor_sink: &mut AnalysisSink,
+    progress: Option<&(dyn Fn(u64) + Sync)>,
+) -> Result<()> {
+    let present = source.axes();
     let (mut block, mut next) = (Block::new(present), Block::new(present));
     let mut more = source.next_block(&mut block)?;
     while more {
@@ -702,13 +721,20 @@ pub fn compare_source(
             p(floor_sink.samples());
         }
     }
-    let samples = floor_sink.samples();
-    let input = InputInfo::new(source.label(), fs, samples);
-    let floor = floor_sink.finish(input)?;
-    let mut results = jobs
-        .into_iter()
-        .map(|job| seat_result(job, opts, &seat_opts, &ids, &floor))
-        .collect::<Result<Vec<_>>>()?;
+    Ok(())
+}
+
+/// Everything a report shows, computed from the finished results: changes
+/// against the baseline, per-option findings, the chart curves, the notes
+/// and the ISO 2631-5 verdict.
+fn assemble(
+    opts: &CompareOptions,
+    ids: Vec<String>,
+    baseline: Option<usize>,
+    floor: Analysis,
+    mut results: Vec<SeatResult>,
+    scenario: AnnexC,
+) -> Result<Comparison> {
     apply_changes(&mut results, baseline.map(|b| ids[b].as_str()));
     let options = option_findings(&ids, &opts.seats, &results, floor.input.duration_s);
     let chart_mass_kg = chart_mass(&opts.masses);

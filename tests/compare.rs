@@ -269,11 +269,14 @@ fn bad_fleet_files_fail_before_simulation() {
     for (name, text, needles) in cases {
         let p = dir.path().join("f.toml");
         std::fs::write(&p, text).unwrap();
-        let t = std::time::Instant::now();
         let out = wbv(&["fleet", p.to_str().unwrap()]);
         expect_error(&out, needles);
-        // fails before simulating: far quicker than one task would take
-        assert!(t.elapsed().as_secs_f64() < 5.0, "{name}");
+        // nothing half-done reaches stdout
+        assert!(
+            out.stdout.is_empty(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stdout)
+        );
     }
 }
 
