@@ -1,7 +1,7 @@
 //! Exact frequency-domain weighting: multiply the spectrum of the record by
 //! the analog response of ISO 8041-1:2017 formula (5).
 
-use super::{analog_sections, Weighting};
+use super::{analog_sections, cascade_response, Weighting};
 use crate::error::{Error, Result};
 use realfft::RealFftPlanner;
 
@@ -50,28 +50,39 @@ pub fn weight_fft(w: Weighting, fs: f64, x: &[f64]) -> Result<Vec<f64>> {
     for (b, v) in buf.iter_mut().zip(x) {
         *b = v - mean;
     }
+    filter_circular(w, fs, &mut buf)?;
+    buf.truncate(n);
+    Ok(buf)
+}
+
+/// Circular convolution of `buf` with the weighting: forward FFT, multiply
+/// bin `k` by the analog response at `k fs / N` (Nyquist bin: real part
+/// only), inverse FFT, scaled by `1 / N`. The analog sections are built
+/// once per call, not per bin.
+fn filter_circular(w: Weighting, fs: f64, buf: &mut [f64]) -> Result<()> {
+    let m = buf.len();
+    let sections = analog_sections(w);
     let mut planner = RealFftPlanner::<f64>::new();
     let r2c = planner.plan_fft_forward(m);
     let c2r = planner.plan_fft_inverse(m);
     let mut spec = r2c.make_output_vec();
-    r2c.process(&mut buf, &mut spec)
+    r2c.process(buf, &mut spec)
         .map_err(|e| Error::input(format!("FFT failed: {e}")))?;
     let df = fs / m as f64;
     let last = spec.len() - 1;
     for (k, c) in spec.iter_mut().enumerate() {
-        *c *= w.analog_response(k as f64 * df);
+        *c *= cascade_response(&sections, k as f64 * df);
         if k == 0 || (k == last && m.is_multiple_of(2)) {
             c.im = 0.0;
         }
     }
-    c2r.process(&mut spec, &mut buf)
+    c2r.process(&mut spec, buf)
         .map_err(|e| Error::input(format!("inverse FFT failed: {e}")))?;
     let scale = 1.0 / m as f64;
-    buf.truncate(n);
     for v in buf.iter_mut() {
         *v *= scale;
     }
-    Ok(buf)
+    Ok(())
 }
 
 /// Samples for the slowest analog pole of `w` to decay by e^-30.
@@ -147,6 +158,45 @@ mod tests {
         assert!(weight_fft(Weighting::Wk, 100.0, &[]).is_err());
         assert!(weight_fft(Weighting::Wk, 0.0, &[1.0]).is_err());
         assert!(weight_fft(Weighting::Wk, 100.0, &[1.0, f64::NAN]).is_err());
+    }
+
+    #[test]
+    fn hoisted_sections_equal_per_bin_analog_response() {
+        // The circular convolution with sections built once equals the
+        // same computation with `Weighting::analog_response` evaluated per
+        // bin (the former implementation) to 1e-12 of the signal scale.
+        for (w, fs, n) in [
+            (Weighting::Wk, 500.0, 12_000),
+            (Weighting::Wd, 1000.0, 6_075),
+            (Weighting::Wf, 20.0, 4_096),
+            (Weighting::Wb, 2000.0, 10_000),
+        ] {
+            let x: Vec<f64> = (0..n)
+                .map(|i| ((i * 7919 + 13) % 1009) as f64 / 504.5 - 1.0)
+                .collect();
+            let mut a = x.clone();
+            filter_circular(w, fs, &mut a).unwrap();
+            let mut b = x.clone();
+            let mut planner = RealFftPlanner::<f64>::new();
+            let r2c = planner.plan_fft_forward(n);
+            let c2r = planner.plan_fft_inverse(n);
+            let mut spec = r2c.make_output_vec();
+            r2c.process(&mut b, &mut spec).unwrap();
+            let last = spec.len() - 1;
+            for (k, c) in spec.iter_mut().enumerate() {
+                *c *= w.analog_response(k as f64 * fs / n as f64);
+                if k == 0 || (k == last && n % 2 == 0) {
+                    c.im = 0.0;
+                }
+            }
+            c2r.process(&mut spec, &mut b).unwrap();
+            let worst = a
+                .iter()
+                .zip(&b)
+                .map(|(p, q)| (p - q / n as f64).abs())
+                .fold(0.0, f64::max);
+            assert!(worst <= 1e-12, "{w}: {worst:e}");
+        }
     }
 
     #[test]

@@ -299,13 +299,7 @@ impl Weighting {
     /// `f_hz <= 0` or non-finite gives 0 (the band-limiting high pass blocks
     /// DC).
     pub fn analog_response(self, f_hz: f64) -> Complex64 {
-        if !(f_hz > 0.0 && f_hz.is_finite()) {
-            return Complex64::new(0.0, 0.0);
-        }
-        let s = Complex64::new(0.0, 2.0 * PI * f_hz);
-        analog_sections(self)
-            .iter()
-            .fold(Complex64::new(1.0, 0.0), |acc, sec| acc * sec.eval(s))
+        cascade_response(&analog_sections(self), f_hz)
     }
 
     /// Weighting factor `|H(j 2 pi f)|` (ISO 2631-1 Tables 3/4 tabulate it
@@ -331,6 +325,19 @@ impl AnalogSection {
         let d = self.den[0] + s * (self.den[1] + s * self.den[2]);
         n / d
     }
+}
+
+/// `H(j 2 pi f)` of a cascade of analog sections (their product, in
+/// order); `f_hz <= 0` or non-finite gives 0. Build the sections once
+/// ([`analog_sections`]) when evaluating many frequencies.
+pub(crate) fn cascade_response(sections: &[AnalogSection], f_hz: f64) -> Complex64 {
+    if !(f_hz > 0.0 && f_hz.is_finite()) {
+        return Complex64::new(0.0, 0.0);
+    }
+    let s = Complex64::new(0.0, 2.0 * PI * f_hz);
+    sections
+        .iter()
+        .fold(Complex64::new(1.0, 0.0), |acc, sec| acc * sec.eval(s))
 }
 
 /// The analog factors of `w`, high pass first (so that in the digital
