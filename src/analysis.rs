@@ -6,8 +6,10 @@
 //! [`SosFilter`](crate::weighting::SosFilter) that owns its state (primed with
 //! the first sample so a gravity offset causes no start transient) and pushed
 //! into one [`AxisAccumulator`] per axis. Memory depends on the block size.
-//! The FFT path (`Method::Fft`) is exact in the frequency domain but holds the
-//! record in memory.
+//! The FFT path (`Method::Fft`) applies the analog response in the frequency
+//! domain, from the same start state (the record held at its first-second
+//! mean before it, its last-second mean after it), and holds the record in
+//! memory.
 
 use crate::error::{Error, Result};
 use crate::exposure::{
@@ -42,7 +44,8 @@ pub enum Method {
     /// Streaming cascaded second-order sections (constant memory).
     #[default]
     Iir,
-    /// Exact analog response applied by FFT (whole record in memory).
+    /// Analog response applied by FFT, record held at its first/last-second
+    /// mean outside (whole record in memory).
     Fft,
 }
 
@@ -63,7 +66,7 @@ pub struct AnalysisOptions {
     pub weightings: [Weighting; 3],
     /// Multiplying factors k per axis for A(8) and VDV (default health 1.4, 1.4, 1).
     pub k: [f64; 3],
-    /// IIR (streaming) or FFT (exact).
+    /// IIR (streaming) or FFT (analog response, whole record in memory).
     pub method: Method,
     /// Running r.m.s. integration time, s.
     pub tau_s: f64,
@@ -616,7 +619,9 @@ impl AnalysisSink {
             if let Some(raw) = chain.held.take() {
                 // FFT path: the analog response applied to the whole record
                 if !raw.is_empty() {
-                    let w = weighting::weight_fft(chain.weighting, fs, &raw)?;
+                    // held at the mean of the first (last) prime_len samples
+                    // outside the record: the IIR path's start state
+                    let w = weighting::weight_fft_held(chain.weighting, fs, &raw, chain.prime_len)?;
                     chain.acc.push(&raw, &w);
                     // the IIR-only accumulators start like the streaming path
                     let n = chain.prime_len.min(raw.len());

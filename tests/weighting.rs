@@ -2,8 +2,8 @@
 //!
 //! Reference values: ISO 8041-1:2017 Annex B (tests/reference), the
 //! ISO 2631-1:1997 Table 3 trap values, closed forms (sine steady state,
-//! impulse response <-> frequency response) and a second method (the exact
-//! frequency-domain mode vs the IIR cascade).
+//! impulse response <-> frequency response) and a second method (the
+//! frequency-domain mode vs the IIR cascade, from the same start state).
 
 #[path = "reference/weighting_tables.rs"]
 mod weighting_tables;
@@ -12,8 +12,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use realfft::RealFftPlanner;
 use wbv::weighting::{
-    band_deviation_db, third_octave_bands, weight_fft, worst_deviation_db, SosPlan, ThirdOctave,
-    Weighting,
+    band_deviation_db, third_octave_bands, weight_fft, weight_fft_held, worst_deviation_db,
+    SosPlan, ThirdOctave, Weighting,
 };
 use wbv::Error;
 
@@ -379,8 +379,10 @@ fn impulse_response_spectrum_equals_plan_response() {
 
 #[test]
 fn iir_and_fft_modes_agree_on_broadband_noise() {
-    // Second method: the exact analog response applied in the frequency
-    // domain vs the IIR cascade (both from rest on the zero-mean record).
+    // Second method: the analog response applied in the frequency domain
+    // (record held at its first-second mean before it) vs the IIR cascade
+    // from rest on the zero-mean record; the difference of the start states
+    // (the first-second mean of white noise, ~0.04) decays in the 10 s skip.
     // Gaussian white noise, fixed seed, 120 s (Wf: 3000 s at 20 Hz).
     // Tolerances (measured values in brackets, fs = 1 kHz unless noted):
     // * weighted r.m.s. within 1 % (requirement) [<= 0.062 %];
@@ -555,4 +557,204 @@ fn third_octave_bands_cover_iso2631_range() {
     assert_eq!(b.len(), 23);
     assert_eq!(b[8].nominal_hz, 3.15);
     assert!((b[8].exact_hz - 10f64.powf(0.5)).abs() < 1e-12);
+}
+
+// ---------------------------------------------------------------------------
+// FFT and IIR start from the same state on non-stationary vehicle logs
+// ---------------------------------------------------------------------------
+
+/// Smooth step 0 -> 1 between `t0` and `t1` (raised cosine).
+fn ramp(t: f64, t0: f64, t1: f64) -> f64 {
+    if t <= t0 {
+        0.0
+    } else if t >= t1 {
+        1.0
+    } else {
+        0.5 - 0.5 * (std::f64::consts::PI * (t - t0) / (t1 - t0)).cos()
+    }
+}
+
+/// A synthetic floor log like the public tram and bus logs that showed the
+/// problem (issue #9 item 4): 500 Hz, m/s^2, gravity on z, the record
+/// starting while the vehicle brakes (`tram`: x offset -1.1 m/s^2 for 4 s)
+/// or pulls away (`bus`: +1.4 m/s^2 for 3 s) on a cant (y offset 0.34 m/s^2
+/// = 9.81 sin 2 deg), a curve (lateral 0.9 m/s^2, 50-65 s), stops with a
+/// quieter floor, broadband Gaussian noise and a body bounce on z.
+fn vehicle_log(fs: f64, secs: f64, seed: u64, bus: bool) -> [Vec<f64>; 3] {
+    use std::f64::consts::PI;
+    let n = (fs * secs) as usize;
+    let nx = gaussian_noise(n, seed);
+    let ny = gaussian_noise(n, seed + 1);
+    let nz = gaussian_noise(n, seed + 2);
+    let (x0, t_end) = if bus { (1.4, 3.0) } else { (-1.1, 4.0) };
+    let (mut x, mut y, mut z) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for i in 0..n {
+        let t = i as f64 / fs;
+        // moving 0-30 s, stop 30-40 s, moving again (intensity 1 / 0.25)
+        let env = 1.0 - 0.75 * (ramp(t, 29.0, 31.0) - ramp(t, 39.0, 41.0));
+        let start = x0 * (1.0 - ramp(t, t_end, t_end + 1.0));
+        let brake = -0.9 * (ramp(t, 25.0, 26.0) - ramp(t, 29.0, 30.0));
+        x[i] = start + brake + 0.25 * env * nx[i];
+        let cant = 0.34 * (1.0 - ramp(t, 8.0, 12.0));
+        let curve = 0.9 * (ramp(t, 50.0, 53.0) - ramp(t, 62.0, 65.0));
+        y[i] = cant + curve + 0.2 * env * ny[i];
+        let bounce = 0.35 * env * (2.0 * PI * if bus { 1.1 } else { 1.6 } * t).sin();
+        z[i] = 9.81 * (1.0 - 0.5 * (cant / 9.81).powi(2)) + bounce + 0.45 * env * nz[i];
+    }
+    [x, y, z]
+}
+
+/// `(value, time of the end of its window)` of the 1 s linear running r.m.s.
+fn mtvv_at(y: &[f64], fs: f64) -> (f64, f64) {
+    let win = fs.round() as usize;
+    let mut acc = 0.0;
+    let mut best = (0.0f64, 0.0);
+    for i in 0..y.len() {
+        acc += y[i] * y[i];
+        if i >= win {
+            acc -= y[i - win] * y[i - win];
+        }
+        if i + 1 >= win {
+            let r = (acc.max(0.0) / win as f64).sqrt();
+            if r > best.0 {
+                best = (r, (i + 1) as f64 / fs);
+            }
+        }
+    }
+    best
+}
+
+/// The FFT convention before issue #9: whole-record mean removed, started
+/// from rest (emulated: zeros before the zero-mean record, held at 0).
+fn fft_from_rest(w: Weighting, fs: f64, x: &[f64]) -> Vec<f64> {
+    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    let pad = (100.0 * fs) as usize;
+    let mut padded = vec![0.0; pad];
+    padded.extend(x.iter().map(|v| v - mean));
+    weight_fft_held(w, fs, &padded, 1).unwrap().split_off(pad)
+}
+
+#[test]
+fn fft_and_iir_agree_on_non_stationary_vehicle_logs() {
+    // Requirement (issue #9 "Consistent methods"): both methods within 1 %
+    // on a_w, VDV and MTVV for every axis of records that start with an
+    // offset different from their mean. Independent of the analysis
+    // pipeline: the IIR cascade primed with the first-second mean vs
+    // weight_fft (record held at its first/last-second mean), metrics by
+    // the closed sums of ISO 2631-1 eqs. (1), (5), (2)-(4) in this file.
+    // Negative control: the former FFT convention (whole-record mean,
+    // from rest) must fail the same comparison, with its MTVV at t ~ 1 s.
+    let fs = 500.0;
+    let mut worst = [0.0f64; 3];
+    let mut old_worst = 0.0f64;
+    for (k, bus) in [(0u64, false), (1, true)] {
+        let log = vehicle_log(fs, 120.0, 0xb05 + 10 * k, bus);
+        for (ax, w) in [Weighting::Wd, Weighting::Wd, Weighting::Wk]
+            .into_iter()
+            .enumerate()
+        {
+            let x = &log[ax];
+            let hold = fs as usize;
+            let m0 = x[..hold].iter().sum::<f64>() / hold as f64;
+            let plan = SosPlan::design(w, fs).unwrap();
+            let mut f = plan.filter();
+            f.prime(m0);
+            let mut y_iir = x.clone();
+            f.process_block(&mut y_iir);
+            let y_fft = weight_fft(w, fs, x).unwrap();
+            let (m_iir, t_iir) = mtvv_at(&y_iir, fs);
+            let (m_fft, t_fft) = mtvv_at(&y_fft, fs);
+            let d = [
+                rms(&y_iir) / rms(&y_fft) - 1.0,
+                vdv(&y_iir, fs) / vdv(&y_fft, fs) - 1.0,
+                m_iir / m_fft - 1.0,
+            ];
+            eprintln!(
+                "{} axis {ax} {w}: aw {:.4} vdv {:.4} mtvv {:.4} at {t_fft:.2} s (iir {t_iir:.2} s); \
+                 iir/fft-1: {:.2e} {:.2e} {:.2e}",
+                if bus { "bus" } else { "tram" },
+                rms(&y_fft),
+                vdv(&y_fft, fs),
+                m_fft,
+                d[0],
+                d[1],
+                d[2]
+            );
+            for (wst, v) in worst.iter_mut().zip(d) {
+                *wst = wst.max(v.abs());
+                assert!(v.abs() < 0.01, "{w} axis {ax}: {d:?}");
+            }
+            // the old convention on the axes whose start offset differs
+            // from the mean (x braking/pulling away, y cant)
+            if ax < 2 {
+                let y_old = fft_from_rest(w, fs, x);
+                let (m_old, t_old) = mtvv_at(&y_old, fs);
+                let e = m_old / m_iir - 1.0;
+                eprintln!(
+                    "  old convention: mtvv {m_old:.4} at {t_old:.2} s ({e:+.1} %)",
+                    e = 100.0 * e
+                );
+                old_worst = old_worst.max(e.abs());
+                if ax == 0 {
+                    assert!(e > 0.05, "old convention should inflate MTVV: {e}");
+                    assert!(t_old < 2.5, "old MTVV should sit at the start: {t_old}");
+                }
+            }
+        }
+    }
+    eprintln!(
+        "worst |iir/fft - 1| aw {:.2e} vdv {:.2e} mtvv {:.2e}; old convention mtvv {:.1} %",
+        worst[0],
+        worst[1],
+        worst[2],
+        100.0 * old_worst
+    );
+}
+
+#[test]
+fn fft_and_iir_analyses_agree_on_vehicle_logs_and_the_corpus() {
+    // The same requirement through the analysis pipeline (`--method fft`
+    // vs the default), every axis and metric, plus the corpus reference
+    // log (4 s, gravity on z).
+    use wbv::analysis::{analyze_log, analyze_source, AnalysisOptions, Method};
+    use wbv::signal::{CsvOptions, Record};
+    let fs = 500.0;
+    let iir_o = AnalysisOptions::default();
+    let fft_o = AnalysisOptions {
+        method: Method::Fft,
+        ..iir_o.clone()
+    };
+    let mut cases = Vec::new();
+    for (k, bus) in [(0u64, false), (1, true)] {
+        let [x, y, z] = vehicle_log(fs, 90.0, 0xa11 + 10 * k, bus);
+        let rec = || Record::new(fs, Some(x.clone()), Some(y.clone()), Some(z.clone()));
+        let a = analyze_source(&mut rec(), &iir_o, None).unwrap();
+        let b = analyze_source(&mut rec(), &fft_o, None).unwrap();
+        cases.push((if bus { "bus" } else { "tram" }.to_string(), a, b));
+    }
+    let corpus =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/corpus/formats/reference.csv");
+    let csv = CsvOptions::default();
+    cases.push((
+        "corpus reference.csv".into(),
+        analyze_log(&corpus, &csv, &iir_o).unwrap(),
+        analyze_log(&corpus, &csv, &fft_o).unwrap(),
+    ));
+    for (name, a, b) in &cases {
+        assert_eq!(b.method, Method::Fft);
+        assert_eq!(a.axes.len(), 3, "{name}");
+        for (ax, ra) in &a.axes {
+            let (p, q) = (&ra.metrics, &b.axes[ax].metrics);
+            let d = [
+                p.aw / q.aw - 1.0,
+                p.vdv / q.vdv - 1.0,
+                p.mtvv / q.mtvv - 1.0,
+            ];
+            eprintln!(
+                "{name} {ax}: aw {:.4}/{:.4} vdv {:.4}/{:.4} mtvv {:.4}/{:.4} (t {:.2}/{:.2} s)",
+                p.aw, q.aw, p.vdv, q.vdv, p.mtvv, q.mtvv, p.mtvv_time_s, q.mtvv_time_s
+            );
+            assert!(d.iter().all(|v| v.abs() < 0.01), "{name} {ax}: {d:?}");
+        }
+    }
 }

@@ -107,7 +107,8 @@ pub struct EvalArgs {
     /// Override multiplying factors k per axis, e.g. `x=1,y=1` (default health: 1.4, 1.4, 1).
     #[arg(long, value_name = "AXIS=K,...")]
     pub k: Option<String>,
-    /// Weighting method: streaming IIR (default) or exact FFT (record held in memory).
+    /// Weighting method: streaming IIR (default) or FFT (analog response; record held in memory,
+    /// same start convention: held at its first-second mean before, last-second mean after).
     #[arg(long, value_enum, default_value_t = Method::Iir)]
     pub method: Method,
     /// Running r.m.s. integration time tau for MTVV, s (ISO 2631-1 6.3.1).

@@ -1,35 +1,78 @@
-//! Exact frequency-domain weighting: multiply the spectrum of the record by
-//! the analog response of ISO 8041-1:2017 formula (5).
+//! Frequency-domain weighting: multiply the spectrum of the record by the
+//! analog response of ISO 8041-1:2017 formula (5), with the record held at
+//! its start and end values outside it (the same start state as the
+//! streaming IIR filters).
 
 use super::{analog_sections, cascade_response, Weighting};
 use crate::error::{Error, Result};
 use realfft::RealFftPlanner;
 
-/// Weight `x` (sampled at `fs` Hz) in the frequency domain with the exact
-/// analog response of `w` (ISO 8041-1:2017 formula (5)).
+/// Duration over which the held start and end values are averaged by
+/// [`weight_fft`], s (the same first second the IIR filters are primed
+/// with, `analysis::PRIME_SECONDS`).
+pub const HOLD_SECONDS: f64 = 1.0;
+
+/// [`weight_fft_held`] with the mean of the first and of the last
+/// [`HOLD_SECONDS`] of the record as held values.
 ///
-/// * The mean of `x` is removed first: every weighting has zero DC gain, so
-///   the mean carries no weighted content (a gravity offset disappears).
-/// * The record is zero-padded by 30 time constants of the slowest analog
-///   pole (e^-30 ~ 1e-13; 17 s for the 0.4 Hz band limiting, 85 s for Wf),
-///   to a length with factors 2, 3, 5 only. Circular convolution wraps the
-///   impulse response tail beyond the padded length back onto the start of
-///   the output, so this padding makes the result the linear (not circular)
-///   convolution of the zero-mean record with the weighting's impulse
-///   response, cut to `x.len()` samples: like a filter started from rest at
-///   the first sample, with a start transient but no wrap-around from the
-///   end of the record. Memory: about 16 bytes per padded sample.
+/// # Errors
+/// As [`weight_fft_held`].
+pub fn weight_fft(w: Weighting, fs: f64, x: &[f64]) -> Result<Vec<f64>> {
+    let hold = if fs.is_finite() && fs > 0.0 {
+        ((HOLD_SECONDS * fs).round() as usize).max(1)
+    } else {
+        1
+    };
+    weight_fft_held(w, fs, x, hold)
+}
+
+/// Weight `x` (sampled at `fs` Hz) in the frequency domain with the analog
+/// response of `w` (ISO 8041-1:2017 formula (5)), the record held before
+/// its first sample at the mean of its first `hold` samples and after its
+/// last sample at the mean of its last `hold` samples.
+///
+/// * **Start state.** This is the convention of the streaming path, whose
+///   filters start in the steady state of the first-second mean
+///   ([`crate::weighting::SosFilter::prime`]): a record that begins while
+///   a vehicle brakes or tilts (a start offset different from the
+///   whole-record mean) gets no start transient, and a gravity offset none
+///   either. Removing the whole-record mean and starting from rest instead
+///   (the convention before) turns the difference between the first-second
+///   mean and the record mean into a step at t = 0, whose weighted
+///   response inflates MTVV (always at t ~ 1 s), VDV and a_w.
+/// * **Padding.** Each side is padded with its held value for 30 time
+///   constants of the slowest analog pole of `w` (e^-30 ~ 1e-13 of the
+///   step response left; the slowest pole is the band-limiting high pass:
+///   `1 / (2 pi f1 / (2 Q1)) = 0.56 s` for f1 = 0.4 Hz, so 16.9 s per
+///   side, 84 s for Wf with f1 = 0.08 Hz), then to a length with factors
+///   2, 3, 5 only, filled with the end value. The FFT convolution is
+///   circular; the periodic extension puts the end padding and then the
+///   record's end before the start padding, all more than 30 time
+///   constants before the first sample, so nothing wraps onto the
+///   evaluated samples. The end padding also gives the small non-causal
+///   part of the band-limited impulse response (see below) a held record
+///   to see after the last sample. Only the original `x.len()` samples
+///   are returned. Memory: about 16 bytes per padded sample.
 /// * The response is applied at the bin frequencies `k fs / N` up to
 ///   Nyquist; at the Nyquist bin only its real part is kept (the output is
 ///   real). The effective impulse response is therefore the band-limited
 ///   (time-aliased) version of the analog one, which differs from the
 ///   analog impulse response only by the weighting's response above
-///   `fs / 2`.
+///   `fs / 2`. The DC bin is multiplied by the weighting's exact zero, so
+///   any constant (gravity) vanishes.
 ///
+/// The two methods differ only by the IIR design's deviation from the
+/// analog response (`weighting_max_deviation_db`): on non-stationary
+/// tram/bus-like records at 500 Hz (start offsets of -1.1 and +1.4 m/s^2
+/// on x, a cant on y, gravity on z) a_w, VDV and MTVV of every axis agree
+/// within 0.03 % (requirement 1 %; tests/weighting.rs), where the former
+/// convention inflated MTVV by 72-82 % on x.
 /// No minimum sample rate (this mode serves low-rate records too).
-/// Errors: [`Error::SampleRate`] for non-positive or non-finite `fs`,
+///
+/// # Errors
+/// [`Error::SampleRate`] for non-positive or non-finite `fs`,
 /// [`Error::Input`] for an empty record or non-finite samples.
-pub fn weight_fft(w: Weighting, fs: f64, x: &[f64]) -> Result<Vec<f64>> {
+pub fn weight_fft_held(w: Weighting, fs: f64, x: &[f64], hold: usize) -> Result<Vec<f64>> {
     if !(fs.is_finite() && fs > 0.0) {
         return Err(Error::SampleRate {
             fs,
@@ -43,14 +86,21 @@ pub fn weight_fft(w: Weighting, fs: f64, x: &[f64]) -> Result<Vec<f64>> {
         return Err(Error::input(format!("sample {i} is not finite ({})", x[i])));
     }
     let n = x.len();
-    let mean = x.iter().sum::<f64>() / n as f64;
+    let hold = hold.clamp(1, n);
+    let mean = |s: &[f64]| s.iter().sum::<f64>() / s.len() as f64;
+    // Everything relative to the start value: a constant has no weighted
+    // content (exact zero at DC), and a small zero keeps rounding small.
+    let start = mean(&x[..hold]);
+    let end = mean(&x[n - hold..]) - start;
     let pad = decay_samples(w, fs).max(1);
-    let m = next_fast_len(n.saturating_add(pad));
+    let m = next_fast_len(n.saturating_add(pad.saturating_mul(2)));
     let mut buf = vec![0.0; m];
-    for (b, v) in buf.iter_mut().zip(x) {
-        *b = v - mean;
+    for (b, v) in buf[pad..pad + n].iter_mut().zip(x) {
+        *b = v - start;
     }
+    buf[pad + n..].fill(end);
     filter_circular(w, fs, &mut buf)?;
+    buf.copy_within(pad..pad + n, 0);
     buf.truncate(n);
     Ok(buf)
 }

@@ -56,7 +56,7 @@
 //! chosen to minimise the `|W|`-weighted phase error over the bands of the
 //! range: residual <= 0.2 deg over 0.5-80 Hz at 1 kHz for all weightings
 //! (0.8 deg at 500 Hz; 7-23 deg at the 80 Hz band for fs = 180-200 Hz).
-//! So the IIR output matches the exact frequency-domain result sample by
+//! So the IIR output matches the frequency-domain result ([`weight_fft`]) sample by
 //! sample (0.1-0.5 % r.m.s. difference on white noise; Wj 2.6 %, see
 //! tests).
 //!
@@ -83,8 +83,8 @@
 //! 89.1 Hz, so fs must exceed 178.25 Hz ([`Weighting::min_sample_rate`]);
 //! for `Wf` (0.1-0.5 Hz) the limit is 1.12 Hz. Between the minimum and
 //! about 500 Hz the top bands deviate by up to 0.28 dB (see above): check
-//! [`worst_deviation_db`] and report. The exact frequency-domain mode
-//! [`weight_fft`] has no minimum rate.
+//! [`worst_deviation_db`] and report. The frequency-domain mode
+//! [`weight_fft`] (analog response applied by FFT) has no minimum rate.
 //!
 //! # Speed
 //!
@@ -113,7 +113,7 @@ pub use accuracy::{band_deviation_db, worst_deviation_db, BandDeviation};
 pub use bands::{third_octave_bands, ThirdOctave};
 pub(crate) use design::design_section;
 pub use design::{Sos, SosPlan, MAX_SECTIONS};
-pub use fft::weight_fft;
+pub use fft::{weight_fft, weight_fft_held, HOLD_SECONDS};
 pub use filter::SosFilter;
 
 use crate::error::{Error, Result};
