@@ -560,7 +560,9 @@ impl AnalysisSink {
                 weighting: opts.weightings[i],
                 filter,
                 acc,
-                spectrum: opts.spectrum.then(|| SpectrumAccumulator::new(fs)),
+                spectrum: opts.spectrum.then(|| {
+                    SpectrumAccumulator::for_axis(fs, opts.weightings[i], i == z && opts.msdv)
+                }),
                 scratch: Vec::new(),
                 primed: false,
                 pending: Vec::new(),

@@ -198,7 +198,8 @@ pub struct Args {
     /// Daily exposure duration with its unit: 8h, 2.5h, 6,5h, 150min, 28800s, 6:30 (a bare number is refused).
     #[arg(long, value_name = "DURATION", default_value = "8h")]
     pub exposure_time: String,
-    /// Also compute the 1/3-octave band spectrum 0.5-80 Hz (unweighted and weighted).
+    /// Also compute the 1/3-octave band spectrum 0.5-80 Hz (unweighted and weighted) of the whole
+    /// record; on z with --msdv from 0.08 Hz (Wf bands).
     #[arg(long)]
     pub spectrum: bool,
     #[command(flatten)]

@@ -1,22 +1,52 @@
-//! Streaming 1/3-octave band spectrum, 0.5-80 Hz (ISO 2631-1 6.4.2 band
-//! method: a_w = [sum_i (W_i a_i)^2]^(1/2), eq. (9) with the weighting
-//! factor W_i of each band).
+//! Streaming 1/3-octave band spectrum of the whole record (ISO 2631-1
+//! 6.4.2 band method: a_w = [sum_i (W_i a_i)^2]^(1/2), eq. (9), with the
+//! weighting factor W_i of each band).
 //!
-//! Welch's method: Hann-windowed segments with 50 % overlap, averaged
-//! periodograms, integrated over each band's exact edges
-//! (f_m 10^(+-1/20), IEC 61260-1 base-10 bands) with fractional bins at the
-//! edges. The segment length is the power of two reaching at least
-//! [`SEGMENT_SECONDS`] (frequency resolution <= 0.025 Hz, 4-5 bins inside the
-//! 0.5 Hz band). Memory: one segment buffer and one PSD accumulator.
+//! Welch's method (Welch 1967) with a periodic Hann window and 75 % overlap
+//! (hop `L/4`), chosen so that **every sample of the record counts equally**:
+//! the squared Hann window is constant-overlap-add at hop `L/4`
+//! (`sum_j w^2(n - jL/4) = 3/2` for every `n`), and the record is taken as
+//! zero (after removing each segment's window-weighted mean) for three hops
+//! before its first and after its last sample, so the first and last
+//! samples are covered by the same four window positions as the interior.
+//! Summed periodograms are scaled by the number of record samples (not by
+//! the number of segments), so the integral of the PSD over frequency is
+//! the mean square of the record (Parseval) and the band powers of a
+//! non-stationary record are its time-averaged band powers over the whole
+//! record, like the time-domain a_w. (The former estimate averaged only
+//! full segments of 50 % overlap and dropped up to one segment after the
+//! last full one: issue #9.)
+//!
+//! Bands are integrated over each band's exact edges (f_m 10^(+-1/20),
+//! IEC 61260-1 base-10 bands) with fractional bins at the edges. The
+//! spectrum reaches down to the lowest band the axis's weighting needs
+//! (0.5 Hz for the ISO 2631-1 health/comfort weightings, 0.1 Hz for Wf) or
+//! lower when asked ([`SpectrumAccumulator::with_lowest_band`]: the 0.08 Hz
+//! band for z when MSDV is computed, ISO 2631-1 Annex D, Wf band limits
+//! 0.08-0.63 Hz). The segment length is the power of two reaching at least
+//! [`SEGMENT_SECONDS`] `x 0.5 Hz / f_lo` (40 s for 0.5 Hz, 250 s for
+//! 0.08 Hz): about 4.5 bins inside the lowest band. Memory: one segment
+//! buffer and one PSD accumulator.
 
-use crate::weighting::{bands, Weighting};
+use crate::weighting::{bands, ThirdOctave, Weighting};
 use realfft::RealFftPlanner;
 use serde::{Deserialize, Serialize};
 
-/// Minimum segment duration of the Welch estimate, s.
+/// Minimum segment duration of the Welch estimate for a lowest band of
+/// 0.5 Hz, s (scaled by 0.5 Hz / lowest band centre).
 pub const SEGMENT_SECONDS: f64 = 40.0;
-/// Lowest and highest band centre reported, Hz (ISO 2631-1 clause 1 range for health).
+/// Default lowest and highest band centre reported, Hz (ISO 2631-1 clause
+/// 1 range for health, comfort and perception).
 pub const BAND_RANGE_HZ: (f64, f64) = (0.5, 80.0);
+/// Lowest band centre for z when MSDV is computed, Hz: the 0.08 Hz band,
+/// the lower band limit of Wf (ISO 2631-1 Annex D / ISO 8041-1 Table 3,
+/// f1 = 0.08 Hz).
+pub const MSDV_LOWEST_BAND_HZ: f64 = 0.08;
+
+/// Hop of the Welch segments, as a fraction of the segment length.
+const HOPS_PER_SEGMENT: usize = 4;
+/// `sum_j w^2(n - j hop)` for the periodic Hann window at hop `L/4`.
+const HANN_SQUARED_OVERLAP_SUM: f64 = 1.5;
 
 /// One 1/3-octave band of the spectrum.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
@@ -35,24 +65,43 @@ pub struct Band {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct BandSpectrum {
     pub bands: Vec<Band>,
-    /// Band-method a_w: root-sum-square of the weighted bands.
+    /// Band-method a_w: root-sum-square of the weighted bands within the
+    /// weighting's band range ([`Weighting::band_range`]: 0.5-80 Hz, Wf
+    /// 0.1-0.5 Hz), up to Nyquist.
     pub aw_band_method: f64,
+    /// Band-method Wf-weighted r.m.s. a_wf over all bands from the 0.08 Hz
+    /// band up (only when the spectrum reaches 0.08 Hz, i.e. z with MSDV):
+    /// the band estimate of `msdv.aw_wf` (MSDV_z = a_wf T^(1/2), ISO 2631-1
+    /// eq. (D.2)).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub aw_wf_band_method: Option<f64>,
     /// Frequency resolution of the underlying PSD, Hz.
     pub resolution_hz: f64,
-    /// Number of averaged segments.
+    /// Number of (partly zero-padded) segments summed.
     pub segments: u64,
+    /// Duration of the record the spectrum covers, s: the whole record
+    /// (compare `input.duration_s`).
+    #[serde(default)]
+    pub analysed_s: f64,
 }
 
 /// Streaming Welch accumulator.
+#[derive(Clone)]
 pub struct SpectrumAccumulator {
     fs: f64,
     len: usize,
     hop: usize,
+    lowest_band: i32,
     window: Vec<f64>,
+    /// Segment buffer; positions `[real_from, filled)` hold record samples,
+    /// the rest counts as zero (padding before the first sample).
     buf: Vec<f64>,
     filled: usize,
+    real_from: usize,
+    /// Summed one-sided periodograms `c_k |X_k|^2`.
     psd: Vec<f64>,
     segments: u64,
+    samples: u64,
     fft: std::sync::Arc<dyn realfft::RealToComplex<f64>>,
     input: Vec<f64>,
     output: Vec<realfft::num_complex::Complex<f64>>,
@@ -64,14 +113,43 @@ impl std::fmt::Debug for SpectrumAccumulator {
             .field("fs", &self.fs)
             .field("len", &self.len)
             .field("segments", &self.segments)
+            .field("samples", &self.samples)
             .finish()
     }
 }
 
 impl SpectrumAccumulator {
-    /// Accumulator for sample rate `fs`.
+    /// Accumulator for sample rate `fs`, bands from 0.5 Hz ([`BAND_RANGE_HZ`]).
     pub fn new(fs: f64) -> Self {
-        let len = ((SEGMENT_SECONDS * fs).ceil() as usize)
+        Self::with_lowest_band(fs, BAND_RANGE_HZ.0)
+    }
+
+    /// Accumulator for an axis weighted with `w`: bands from the lowest
+    /// band of [`Weighting::band_range`] (0.5 Hz; Wf 0.1 Hz), from the
+    /// 0.08 Hz band ([`MSDV_LOWEST_BAND_HZ`]) with `wf_bands` (z with MSDV).
+    pub fn for_axis(fs: f64, w: Weighting, wf_bands: bool) -> Self {
+        let lo = if wf_bands {
+            MSDV_LOWEST_BAND_HZ
+        } else {
+            ThirdOctave::from_index(w.band_range().0).nominal_hz
+        };
+        Self::with_lowest_band(fs, lo)
+    }
+
+    /// Accumulator whose bands start at the band nearest to `f_lo_hz` (or
+    /// lower if the weighting passed to [`SpectrumAccumulator::finish`]
+    /// needs it; at most 0.5 Hz).
+    pub fn with_lowest_band(fs: f64, f_lo_hz: f64) -> Self {
+        let lowest_band = ThirdOctave::nearest(f_lo_hz.min(BAND_RANGE_HZ.0))
+            .map_or(-3, |b| b.index)
+            .max(-30);
+        Self::with_band_index(fs, lowest_band)
+    }
+
+    fn with_band_index(fs: f64, lowest_band: i32) -> Self {
+        let f_lo = ThirdOctave::from_index(lowest_band).nominal_hz;
+        let secs = SEGMENT_SECONDS * BAND_RANGE_HZ.0 / f_lo;
+        let len = ((secs * fs).ceil().min(1e8) as usize)
             .next_power_of_two()
             .max(16);
         let window: Vec<f64> = (0..len)
@@ -80,15 +158,19 @@ impl SpectrumAccumulator {
         let fft = RealFftPlanner::<f64>::new().plan_fft_forward(len);
         let input = fft.make_input_vec();
         let output = fft.make_output_vec();
+        let hop = len / HOPS_PER_SEGMENT;
         SpectrumAccumulator {
             fs,
             len,
-            hop: len / 2,
+            hop,
+            lowest_band,
             window,
             buf: vec![0.0; len],
-            filled: 0,
+            filled: len - hop,
+            real_from: len - hop,
             psd: vec![0.0; len / 2 + 1],
             segments: 0,
+            samples: 0,
             fft,
             input,
             output,
@@ -98,45 +180,56 @@ impl SpectrumAccumulator {
     /// Add samples (unweighted, m/s^2).
     pub fn push(&mut self, x: &[f64]) {
         let mut x = x;
+        self.samples += x.len() as u64;
         while !x.is_empty() {
             let take = (self.len - self.filled).min(x.len());
             self.buf[self.filled..self.filled + take].copy_from_slice(&x[..take]);
             self.filled += take;
             x = &x[take..];
             if self.filled == self.len {
-                self.segment(self.len);
-                self.buf.copy_within(self.hop.., 0);
-                self.filled = self.len - self.hop;
+                self.segment();
+                self.shift();
             }
         }
     }
 
-    /// Periodogram of the first `n` buffered samples (n = len for a full
-    /// segment; shorter for a record shorter than one segment, zero-padded).
-    fn segment(&mut self, n: usize) {
-        let mean = self.buf[..n].iter().sum::<f64>() / n as f64;
-        let mut wsum2 = 0.0;
-        for i in 0..self.len {
-            if i < n {
-                let w = if n == self.len {
-                    self.window[i]
-                } else {
-                    0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / n as f64).cos()
-                };
-                self.input[i] = (self.buf[i] - mean) * w;
-                wsum2 += w * w;
-            } else {
-                self.input[i] = 0.0;
-            }
+    /// Drop the oldest hop of the buffer.
+    fn shift(&mut self) {
+        self.buf.copy_within(self.hop.., 0);
+        self.filled = self.filled.saturating_sub(self.hop);
+        self.real_from = self.real_from.saturating_sub(self.hop);
+    }
+
+    /// Add the periodogram of the buffer: record samples
+    /// `[real_from, filled)` minus their window-weighted mean (so the
+    /// windowed segment has exactly zero DC: gravity leaks nowhere), zero
+    /// elsewhere.
+    fn segment(&mut self) {
+        let (a, b) = (self.real_from, self.filled);
+        if a >= b {
+            return;
+        }
+        let w = &self.window[a..b];
+        let wsum: f64 = w.iter().sum();
+        let mean = if wsum > 0.0 {
+            w.iter()
+                .zip(&self.buf[a..b])
+                .map(|(w, x)| w * x)
+                .sum::<f64>()
+                / wsum
+        } else {
+            0.0
+        };
+        self.input.fill(0.0);
+        for ((o, x), w) in self.input[a..b].iter_mut().zip(&self.buf[a..b]).zip(w) {
+            *o = (x - mean) * w;
         }
         self.fft
             .process(&mut self.input, &mut self.output)
             .expect("buffer sizes from the plan");
-        // one-sided PSD, (m/s^2)^2/Hz
-        let scale = 1.0 / (self.fs * wsum2);
         let last = self.psd.len() - 1;
         for (k, c) in self.output.iter().enumerate() {
-            let mut p = c.norm_sqr() * scale;
+            let mut p = c.norm_sqr();
             if k != 0 && !(k == last && self.len.is_multiple_of(2)) {
                 p *= 2.0;
             }
@@ -145,33 +238,37 @@ impl SpectrumAccumulator {
         self.segments += 1;
     }
 
-    /// Band spectrum, weighted with `weighting` (analog factor at
-    /// the exact band centre, ISO 2631-1 Table 3 convention).
+    /// Band spectrum of the whole record, weighted with `weighting`
+    /// (analog factor at the exact band centre, ISO 2631-1 Table 3
+    /// convention).
     pub fn finish(&self, weighting: Weighting) -> BandSpectrum {
-        let mut psd = self.psd.clone();
-        let mut segments = self.segments;
-        if segments == 0 && self.filled > 1 {
-            // shorter than one segment: one zero-padded periodogram
-            let mut tmp = SpectrumAccumulator::new(self.fs);
-            tmp.buf[..self.filled].copy_from_slice(&self.buf[..self.filled]);
-            tmp.segment(self.filled);
-            psd = tmp.psd;
-            segments = 1;
+        // the segments still to come: the tail, zero-padded, until the last
+        // sample has passed all four window positions
+        let mut tail = self.clone();
+        while tail.filled > 0 {
+            tail.segment();
+            tail.shift();
         }
+        let (psd, segments) = (tail.psd, tail.segments);
         let df = self.fs / self.len as f64;
-        if segments > 0 {
-            for p in &mut psd {
-                *p /= segments as f64;
-            }
-        }
+        // Parseval: sum_n y^2 = (1/L) sum_k c_k |Y_k|^2 per segment; each
+        // record sample carries sum_j w^2 = 3/2 over its segments
+        let norm = self.len as f64 * df * HANN_SQUARED_OVERLAP_SUM * self.samples.max(1) as f64;
+        let (n_lo, n_hi) = weighting.band_range();
         let hi = BAND_RANGE_HZ.1.min(self.fs / 2.0 / 10f64.powf(0.05));
+        let lo = ThirdOctave::from_index(self.lowest_band.min(n_lo)).nominal_hz;
+        let wf_bands =
+            self.lowest_band <= ThirdOctave::nearest(MSDV_LOWEST_BAND_HZ).map_or(-11, |b| b.index);
         let mut bands_out = Vec::new();
-        let mut sum = 0.0;
-        for b in bands::third_octave_bands(BAND_RANGE_HZ.0, hi) {
-            let power = integrate(&psd, df, b.lower_hz(), b.upper_hz());
+        let (mut sum, mut sum_wf) = (0.0, 0.0);
+        for b in bands::third_octave_bands(lo, hi) {
+            let power = integrate(&psd, df, b.lower_hz(), b.upper_hz()) / norm;
             let rms = power.sqrt();
             let w = weighting.factor(b.exact_hz);
-            sum += (w * rms).powi(2);
+            if (n_lo..=n_hi).contains(&b.index) {
+                sum += (w * rms).powi(2);
+            }
+            sum_wf += (Weighting::Wf.factor(b.exact_hz) * rms).powi(2);
             bands_out.push(Band {
                 nominal_hz: b.nominal_hz,
                 exact_hz: b.exact_hz,
@@ -179,11 +276,14 @@ impl SpectrumAccumulator {
                 weighted_rms: w * rms,
             });
         }
+        let duration = self.samples as f64 / self.fs;
         BandSpectrum {
             bands: bands_out,
             aw_band_method: sum.sqrt(),
+            aw_wf_band_method: wf_bands.then(|| sum_wf.sqrt()),
             resolution_hz: df,
             segments,
+            analysed_s: duration,
         }
     }
 }
@@ -201,4 +301,55 @@ fn integrate(psd: &[f64], df: f64, lo: f64, hi: f64) -> f64 {
         s += p * overlap;
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hann_squared_is_constant_overlap_add_at_quarter_hop() {
+        let acc = SpectrumAccumulator::new(100.0);
+        let (l, h) = (acc.len, acc.hop);
+        for n in 0..h {
+            let s: f64 = (0..HOPS_PER_SEGMENT)
+                .map(|j| acc.window[n + j * h].powi(2))
+                .sum();
+            assert!((s - HANN_SQUARED_OVERLAP_SUM).abs() < 1e-12, "{n}: {s}");
+        }
+        assert_eq!(l, 4 * h);
+    }
+
+    #[test]
+    fn parseval_whole_record_any_length() {
+        // The PSD integrates to the mean square of the (zero-mean) record
+        // for lengths that are not multiples of the hop, in any blocks.
+        let fs = 50.0;
+        for n in [37usize, 1000, 2048, 5003, 12_345] {
+            let x: Vec<f64> = (0..n)
+                .map(|i| ((i * 7919 + 3) % 997) as f64 / 498.5 - 1.0)
+                .collect();
+            let mean = x.iter().sum::<f64>() / n as f64;
+            let ms = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n as f64;
+            let mut acc = SpectrumAccumulator::new(fs);
+            for c in x.chunks(333) {
+                acc.push(c);
+            }
+            let mut tail = acc.clone();
+            while tail.filled > 0 {
+                tail.segment();
+                tail.shift();
+            }
+            let df = fs / acc.len as f64;
+            let total: f64 = tail.psd.iter().sum::<f64>()
+                / (acc.len as f64 * df * HANN_SQUARED_OVERLAP_SUM * n as f64)
+                * df;
+            // per-segment mean removal takes a little more than the
+            // record mean (within 5 % of the mean square here)
+            assert!(
+                total <= ms * 1.0001 && total > 0.95 * ms,
+                "{n}: {total} vs {ms}"
+            );
+        }
+    }
 }
