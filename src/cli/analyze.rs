@@ -107,7 +107,8 @@ pub struct EvalArgs {
     /// Override multiplying factors k per axis, e.g. `x=1,y=1` (default health: 1.4, 1.4, 1).
     #[arg(long, value_name = "AXIS=K,...")]
     pub k: Option<String>,
-    /// Weighting method: streaming IIR (default) or exact FFT (record held in memory).
+    /// Weighting method: streaming IIR (default) or FFT (analog response; record held in memory,
+    /// same start convention: held at its first-second mean before, last-second mean after).
     #[arg(long, value_enum, default_value_t = Method::Iir)]
     pub method: Method,
     /// Running r.m.s. integration time tau for MTVV, s (ISO 2631-1 6.3.1).
@@ -197,7 +198,8 @@ pub struct Args {
     /// Daily exposure duration with its unit: 8h, 2.5h, 6,5h, 150min, 28800s, 6:30 (a bare number is refused).
     #[arg(long, value_name = "DURATION", default_value = "8h")]
     pub exposure_time: String,
-    /// Also compute the 1/3-octave band spectrum 0.5-80 Hz (unweighted and weighted).
+    /// Also compute the 1/3-octave band spectrum 0.5-80 Hz (unweighted and weighted) of the whole
+    /// record; on z with --msdv from 0.08 Hz (Wf bands).
     #[arg(long)]
     pub spectrum: bool,
     #[command(flatten)]
