@@ -309,6 +309,24 @@ fn running_svg(c: &Comparison, mass: f64) -> Result<String> {
             series.push((format!("{seat} seat top"), decimate(h)));
         }
     }
+    let series = series
+        .into_iter()
+        .enumerate()
+        .map(|(i, (name, p))| (name, p, if i == 0 { BLACK } else { color(i - 1) }))
+        .collect();
+    running_chart_svg(
+        &format!("running r.m.s. (linear, 1 s; Wk, z) over time ({mass} kg)"),
+        380,
+        series,
+    )
+}
+
+/// One line of a chart: its legend name, (x, y) points and colour.
+pub(crate) type Series = (String, Vec<(f64, f64)>, RGBColor);
+
+/// A running r.m.s. chart (linear, 1 s): named series of (minutes, m/s^2)
+/// points, each in its colour, on axes from 0 to the longest and highest.
+pub(crate) fn running_chart_svg(caption: &str, height: u32, series: Vec<Series>) -> Result<String> {
     let tmax = series
         .iter()
         .flat_map(|s| s.1.last().map(|p| p.0))
@@ -320,13 +338,10 @@ fn running_svg(c: &Comparison, mass: f64) -> Result<String> {
         * 1.1;
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (900, 380)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (900, height)).into_drawing_area();
         root.fill(&WHITE).map_err(perr)?;
         let mut chart = ChartBuilder::on(&root)
-            .caption(
-                format!("running r.m.s. (linear, 1 s; Wk, z) over time ({mass} kg)"),
-                ("sans-serif", 18),
-            )
+            .caption(caption, ("sans-serif", 18))
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(56)
@@ -338,8 +353,7 @@ fn running_svg(c: &Comparison, mass: f64) -> Result<String> {
             .y_desc("a_w(t) (m/s^2)")
             .draw()
             .map_err(perr)?;
-        for (i, (name, p)) in series.into_iter().enumerate() {
-            let col = if i == 0 { BLACK } else { color(i - 1) };
+        for (name, p, col) in series {
             chart
                 .draw_series(LineSeries::new(p, col.stroke_width(1)))
                 .map_err(perr)?

@@ -342,39 +342,11 @@ fn running_svg(st: &SeatTest) -> Result<Option<String>> {
     let (Some(f), Some(s)) = (get(&st.floor), get(&st.seat)) else {
         return Ok(None);
     };
-    let tmax = f.last().map_or(1.0, |p| p.0).max(1.0 / 60.0);
-    let ymax = f.iter().chain(&s).map(|p| p.1).fold(0.1, f64::max) * 1.1;
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (900, 340)).into_drawing_area();
-        root.fill(&WHITE).map_err(perr)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption("running r.m.s. (linear, 1 s; Wk, z)", ("sans-serif", 18))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(56)
-            .build_cartesian_2d(0f64..tmax, 0f64..ymax)
-            .map_err(perr)?;
-        chart
-            .configure_mesh()
-            .x_desc("time (min)")
-            .y_desc("a_w(t) (m/s^2)")
-            .draw()
-            .map_err(perr)?;
-        for (i, (name, p)) in [("floor z", f), ("seat z", s)].into_iter().enumerate() {
-            let col = color(i);
-            chart
-                .draw_series(LineSeries::new(p, col.stroke_width(1)))
-                .map_err(perr)?
-                .label(name)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 14, y)], col.stroke_width(2))
-                });
-        }
-        legend(&mut chart)?;
-        root.present().map_err(perr)?;
-    }
-    Ok(Some(svg))
+    let series = vec![
+        ("floor z".to_string(), f, color(0)),
+        ("seat z".to_string(), s, color(1)),
+    ];
+    super::html::running_chart_svg("running r.m.s. (linear, 1 s; Wk, z)", 340, series).map(Some)
 }
 
 /// Chart ids of the report (tests look for them).
