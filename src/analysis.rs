@@ -38,7 +38,7 @@ pub const MAX_SAMPLE_RATE_HZ: f64 = 1e6;
 pub const MAX_WINDOW_SAMPLES: f64 = 1e7;
 
 /// How the weighting is applied.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Method {
     /// Streaming cascaded second-order sections (constant memory).

@@ -109,14 +109,33 @@ pub struct EvalArgs {
     pub k: Option<String>,
     /// Weighting method: streaming IIR (default) or FFT (analog response; record held in memory,
     /// same start convention: held at its first-second mean before, last-second mean after).
-    #[arg(long, value_enum, default_value_t = Method::Iir)]
-    pub method: Method,
+    #[arg(long, value_enum, default_value_t = MethodArg::Iir)]
+    pub method: MethodArg,
     /// Running r.m.s. integration time tau for MTVV, s (ISO 2631-1 6.3.1).
     #[arg(long, value_name = "S", default_value_t = 1.0)]
     pub tau: f64,
     /// Running r.m.s. for MTVV: linear (eq. 2) or exponential (eq. 3).
     #[arg(long, value_enum, default_value_t = RunningArg::Linear)]
     pub running: RunningArg,
+}
+
+/// Weighting method on the command line (the library's [`Method`] carries
+/// no CLI types).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodArg {
+    /// Streaming cascaded second-order sections (constant memory).
+    Iir,
+    /// Analog response applied by FFT (whole record in memory).
+    Fft,
+}
+
+impl From<MethodArg> for Method {
+    fn from(m: MethodArg) -> Method {
+        match m {
+            MethodArg::Iir => Method::Iir,
+            MethodArg::Fft => Method::Fft,
+        }
+    }
 }
 
 /// Running r.m.s. choice on the command line.
@@ -130,7 +149,7 @@ impl EvalArgs {
     /// Library options (exposure time set by the caller).
     pub fn options(&self, exposure_s: f64) -> anyhow::Result<AnalysisOptions> {
         let mut o = AnalysisOptions {
-            method: self.method,
+            method: self.method.into(),
             tau_s: self.tau,
             running: match self.running {
                 RunningArg::Linear => RunningMethod::Linear,

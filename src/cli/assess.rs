@@ -71,7 +71,7 @@ pub fn quick_report(
     if eval.weighting.is_some()
         || eval.k.is_some()
         || eval.tau != 1.0
-        || eval.method != wbv::analysis::Method::Iir
+        || eval.method != super::analyze::MethodArg::Iir
     {
         anyhow::bail!("--report uses the standard health evaluation of `wbv assess` (Wd/Wk, k 1.4/1.4/1, IIR, tau 1 s): drop --weighting, --k, --method and --tau, or leave out --report");
     }

@@ -1,9 +1,9 @@
 //! `wbv demo`: the built-in realistic case, no arguments needed.
 
+use super::analyze::MethodArg;
 use super::analyze::{EvalArgs, RunningArg};
 use super::fleet::run_with_report;
 use std::path::PathBuf;
-use wbv::analysis::Method;
 use wbv::fleet::{Fleet, MachineRef, MachineSpec, OperatorSpec, Settings, TaskSpec};
 
 /// Arguments of `wbv demo`.
@@ -75,7 +75,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let eval = EvalArgs {
         weighting: None,
         k: None,
-        method: Method::Iir,
+        method: MethodArg::Iir,
         tau: 1.0,
         running: RunningArg::Linear,
     };
