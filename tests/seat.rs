@@ -583,13 +583,27 @@ fn toml_err(edit: impl Fn(&str) -> String) -> String {
     ))
     .unwrap();
     std::fs::write(&p, edit(&base)).unwrap();
+    // bad values: Config naming the field; unknown keys / syntax: Parse
+    // with the line and column of the offending key
     match SeatModel::from_toml_file(&p) {
-        Err(e @ Error::Config { .. }) => {
+        Err(e @ (Error::Config { .. } | Error::Parse { .. })) => {
             let s = e.to_string();
             assert!(s.contains("seat.toml"), "{s}");
+            if let Error::Parse { line, column, .. } = &e {
+                let text = edit(&base);
+                let l = text.lines().nth(*line as usize - 1).unwrap_or("");
+                let c = column.expect("a key has a column") - 1;
+                assert!(
+                    l.chars()
+                        .skip(c)
+                        .collect::<String>()
+                        .starts_with(|ch: char| ch.is_ascii_alphabetic()),
+                    "{s}: points at `{l}` col {c}"
+                );
+            }
             s
         }
-        other => panic!("expected Error::Config, got {other:?}"),
+        other => panic!("expected Error::Config or Error::Parse, got {other:?}"),
     }
 }
 

@@ -11,7 +11,7 @@
 //! use wbv::terrain::{cab_source, TerrainSpec, Vehicle};
 //! let spec = TerrainSpec::preset("farm-track")?;
 //! let mut src = cab_source(&spec, &Vehicle::default_tractor(), 600.0, 500.0, 1)?;
-//! wbv::terrain::write_cab_csv(&mut src, "cab.csv".as_ref(), &[], None)?;
+//! wbv::terrain::write_cab_csv(&mut src, "cab.csv".as_ref(), &[], &mut |_| {})?;
 //! # Ok::<(), wbv::Error>(())
 //! ```
 
