@@ -19,7 +19,9 @@
 use crate::analysis::{Analysis, AnalysisOptions, AnalysisSink, Axis, AxisResult, InputInfo};
 use crate::error::{Error, Result};
 use crate::exposure::{Status, TimeTo};
-use crate::metrics::iso2631_5::{AnnexC, ShockDose, ShockExposure, MIN_SAMPLE_RATE_HZ, R_RULE_OUT};
+use crate::metrics::iso2631_5::{
+    AnnexC, ShockDose, ShockExposure, MIN_SAMPLE_RATE_HZ, RULE_OUT_PROBABILITY,
+};
 use crate::seat::{Preload, SeatModel};
 use crate::signal::{Block, Source};
 use crate::sim::{transmissibility, Curve, Method as SweepMethod, SeatSim, TABLE_A1_FREQS_HZ};
@@ -447,7 +449,8 @@ pub struct SeatShock {
     pub r_factor: f64,
     /// Probability of an adverse health effect (C.5), 0-1.
     pub probability: f64,
-    /// `r_factor >= R_RULE_OUT`: the shocks rule this option out at this mass.
+    /// `r_factor >= scenario.rule_out_r()` (probability >= 50 %): the shocks
+    /// rule this option out at this mass.
     pub ruled_out: bool,
 }
 
@@ -459,7 +462,7 @@ impl SeatShock {
             sd_mpa: e.sd_mpa,
             r_factor: e.r_factor,
             probability: e.probability,
-            ruled_out: e.r_factor >= R_RULE_OUT,
+            ruled_out: e.r_factor >= e.scenario.rule_out_r(),
         }
     }
 }
@@ -517,13 +520,15 @@ impl ShockVerdict {
         });
         ShockVerdict {
             criterion: format!(
-                "R >= {R_RULE_OUT} (ISO 2631-5:2004 Annex C: high probability of an adverse health effect; ISO 2631-5:2018 Annex C R factor for {}, from age {} over {} years at {} days/year)",
+                "R >= {:.2}: probability of an adverse health effect >= {:.0} % (ISO 2631-5:2018 Annex C, Formula (C.5), Table C.2; R factor for the {} reference, from age {} over {} years at {} days/year)",
+                scenario.rule_out_r(),
+                100.0 * RULE_OUT_PROBABILITY,
                 scenario.sex.name(),
                 scenario.start_age,
                 scenario.years,
                 scenario.days_per_year
             ),
-            r_threshold: R_RULE_OUT,
+            r_threshold: scenario.rule_out_r(),
             scenario,
             ruled_out,
             not_evaluated,

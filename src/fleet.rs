@@ -15,7 +15,7 @@ use crate::compare::{
 };
 use crate::error::{Error, Result};
 use crate::exposure::{self, CombinationRule, Daily, Limits, Status};
-use crate::metrics::iso2631_5::{combine_daily, Condition, ShockExposure, R_RULE_OUT};
+use crate::metrics::iso2631_5::{combine_daily, Condition, ShockExposure};
 use crate::seat::{Preload, SeatModel};
 use crate::signal::{CsvOptions, CsvSource, Source};
 use crate::terrain::lab::{lab_source, LabClass};
@@ -412,7 +412,9 @@ pub struct OptionDay {
     /// (5), then Annex C; `applicable` only when every task's is (null when
     /// a task's record was sampled too slowly for ISO 2631-5).
     pub iso2631_5: Option<ShockExposure>,
-    /// R factor at or above [`R_RULE_OUT`]: the shocks rule this option out.
+    /// R factor at or above the scenario's `rule_out_r()` (probability of an
+    /// adverse effect >= 50 %, ISO 2631-5:2018 Table C.2): the shocks rule
+    /// this option out.
     pub ruled_out_by_shocks: bool,
     /// Shift-average impact rate: each task's rate weighted by its hours, 1/h.
     pub impacts_per_hour: f64,
@@ -449,7 +451,7 @@ pub struct OptionSummary {
     /// shifts that have one (null: none has).
     pub mean_dzd: Option<f64>,
     pub max_dzd: Option<f64>,
-    /// Shifts the shocks rule out (R >= [`R_RULE_OUT`]).
+    /// Shifts the shocks rule out (R at or above the scenario's `rule_out_r()`).
     pub ruled_out_by_shocks: usize,
     /// Highest end-stop impact rate of this option in any task at any mass, 1/min.
     pub max_impacts_per_min: f64,
@@ -687,7 +689,9 @@ pub(crate) fn operator_days(
                 status: e.status,
                 a8_change_pct: None,
                 endstop_impacts: impacts,
-                ruled_out_by_shocks: shock.as_ref().is_some_and(|x| x.r_factor >= R_RULE_OUT),
+                ruled_out_by_shocks: shock
+                    .as_ref()
+                    .is_some_and(|x| x.r_factor >= x.scenario.rule_out_r()),
                 iso2631_5: shock,
                 impacts_per_hour: if hours > 0.0 {
                     impact_hours / hours

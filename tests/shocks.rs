@@ -36,6 +36,33 @@ fn annex_c_worked_example_male() {
 }
 
 #[test]
+fn annex_c_table_c2_r_values_from_the_weibull_constants() {
+    // ISO 2631-5:2018 Annex C Table C.2: the R of 10, 50 and 90 % risk of
+    // injury, male 0.72, 1.42, 2.17 and female 0.52, 0.87, 1.20, follow from
+    // the Table C.1 Weibull constants (C.5) to the printed digits; and back.
+    for (sex, want) in [
+        (Sex::Male, [0.72, 1.42, 2.17]),
+        (Sex::Female, [0.52, 0.87, 1.20]),
+    ] {
+        let c = AnnexC::for_sex(sex);
+        for (p, r) in [0.1, 0.5, 0.9].into_iter().zip(want) {
+            let got = c.r_at_probability(p);
+            assert_eq!(printed(got, 2), r, "{sex:?} {p}: {got}");
+            assert!((c.probability(got) - p).abs() < 1e-12);
+            // the printed R gives the tabulated probability to 1 %
+            assert!((c.probability(r) - p).abs() < 0.01, "{sex:?} {r}");
+        }
+        // the rule-out bound is the 50 % value
+        assert_eq!(c.rule_out_r(), c.r_at_probability(0.5));
+    }
+    // negative control: the 2004 reading R >= 1.2 is the female 90 % value,
+    // not a common risk level
+    let f = AnnexC::for_sex(Sex::Female);
+    assert!((f.probability(1.2) - 0.9).abs() < 0.01);
+    assert!((AnnexC::for_sex(Sex::Male).probability(1.2) - 0.35).abs() < 0.01);
+}
+
+#[test]
 fn annex_c_female_note() {
     // Annex C NOTE: the same exposure for the female reference,
     // m_z = 0.025: S_d = 1.40 MPa. (The note prints R 0.97; the formulas

@@ -5,7 +5,7 @@
 use wbv::analysis::AnalysisOptions;
 use wbv::compare::{compare_source, CompareOptions, ShockVerdict};
 use wbv::fleet::terrain_spec;
-use wbv::metrics::iso2631_5::{combine_daily, daily_dose, AnnexC, Condition, R_RULE_OUT};
+use wbv::metrics::iso2631_5::{combine_daily, daily_dose, AnnexC, Condition, Sex};
 use wbv::seat::{Preload, SeatModel};
 use wbv::terrain::{cab_source, Vehicle};
 
@@ -49,7 +49,9 @@ fn dzd_separates_qzs_and_damped_qzs_on_the_demo_farm_track() {
         let dzd = daily_dose(x.dose.dz, 7200.0, x.dose.duration_s);
         assert!((x.dzd / dzd - 1.0).abs() < 1e-12);
         assert!((x.sd_mpa - 0.029 * x.dzd).abs() < 1e-12);
-        assert_eq!(x.ruled_out, x.r_factor >= R_RULE_OUT);
+        // the rule: probability >= 50 % (R >= 1.42 for the male reference)
+        assert_eq!(x.ruled_out, x.probability >= 0.5);
+        assert_eq!(x.ruled_out, x.r_factor >= 1.415);
         assert_eq!(r.analysis.exposure.iso2631_5.as_ref().unwrap().dzd, x.dzd);
     }
     for m in &opts.masses {
@@ -81,7 +83,8 @@ fn dzd_separates_qzs_and_damped_qzs_on_the_demo_farm_track() {
 #[test]
 fn verdict_lists_the_options_at_or_above_the_threshold() {
     // a synthetic comparison: R computed for a heavy scenario makes the
-    // verdict non-empty; the rule itself is R >= R_RULE_OUT
+    // verdict non-empty; the rule itself is R >= the R of 50 % probability
+    // (ISO 2631-5:2018 Table C.2: 1.42 male)
     let spec = terrain_spec("farm-track", Some(15.0)).unwrap();
     let mut src = cab_source(&spec, &Vehicle::default_tractor(), 60.0, 500.0, 2).unwrap();
     let heavy = AnnexC {
@@ -110,14 +113,21 @@ fn verdict_lists_the_options_at_or_above_the_threshold() {
         let listed = v.ruled_out.iter().any(|x| x.seat == r.seat);
         assert_eq!(
             listed,
-            r.iso2631_5.as_ref().unwrap().r_factor >= R_RULE_OUT,
+            r.iso2631_5.as_ref().unwrap().r_factor >= heavy.rule_out_r(),
             "{}",
             r.seat
         );
         assert_eq!(r.iso2631_5.as_ref().unwrap().ruled_out, listed);
     }
     assert_eq!(c.shocks.scenario, heavy);
-    assert!(c.shocks.criterion.contains("R >= 1.2"));
+    assert!(
+        c.shocks.criterion.contains("R >= 1.42") && c.shocks.criterion.contains("50 %"),
+        "{}",
+        c.shocks.criterion
+    );
+    assert!((c.shocks.r_threshold - 1.415).abs() < 1e-3);
+    // the female reference is judged at the same probability (R 0.87)
+    assert!((AnnexC::for_sex(Sex::Female).rule_out_r() - 0.869).abs() < 1e-3);
     // negative control: a threshold test that can fail
     assert!(c
         .results

@@ -63,6 +63,21 @@
 //! male, from age 20 for 20 years at 120 days a year: D_z 55.97 m/s^2,
 //! S_d 1.62 MPa, R 1.22, P about 37 %; a constant 0.25 MPa for `S_stat`, as
 //! in the 2004 edition, gives R 1.21); all are fields of [`AnnexC`].
+//! Table C.2 gives the R of 10, 50 and 90 % probability (male 0.72, 1.42,
+//! 2.17; female 0.52, 0.87, 1.20), which the Weibull constants above
+//! reproduce to the printed digits (tests); the 2018 edition sets no limit,
+//! wbv rules an option out at 50 % ([`RULE_OUT_PROBABILITY`]).
+//!
+//! Sources checked: these constants (m_z per Formula (C.2), the intercept
+//! 6.75 MPa and slopes 0.052/0.039 MPa per year of (C.4), S_stat = m_z
+//! 9.81 m/s^2, Table C.1 Weibull coefficients, Table C.2 R values and the
+//! worked example D_z 55.97, D_zd 55.97, S_d 1.62, R 1.22, 37 %) agree with
+//! the independent open implementation of ISO 2631-5:2018 Clause 5 and
+//! Annex C in the phonometry library (J. M. Requena Plens, module
+//! `vibration.human.multiple_shock`, and its published worked-example
+//! report); the R < 0.8 / R > 1.2 reading belongs to ISO 2631-5:2004
+//! Annex C, whose R uses S_u,i = 6.75 - 0.066 (b + i) MPa and a static
+//! stress of 0.25 MPa.
 
 use crate::error::{Error, Result};
 use crate::weighting::{design_section, AnalogSection, Complex64, Sos};
@@ -600,6 +615,20 @@ impl AnnexC {
         1.0 - (-(r.max(0.0) / alpha).powf(beta)).exp()
     }
 
+    /// The R factor at which (C.5) gives probability `p` (0 < p < 1): the
+    /// inverse Weibull `alpha (-ln(1 - p))^(1/beta)`; Table C.2 tabulates it
+    /// for 10, 50 and 90 % (male 0.72, 1.42, 2.17; female 0.52, 0.87, 1.20).
+    pub fn r_at_probability(&self, p: f64) -> f64 {
+        let (alpha, beta) = self.weibull;
+        alpha * (-(1.0 - p).ln()).powf(1.0 / beta)
+    }
+
+    /// R factor at or above which the shocks rule an option out: the R of
+    /// [`RULE_OUT_PROBABILITY`] for this occupant (1.42 male, 0.87 female).
+    pub fn rule_out_r(&self) -> f64 {
+        self.r_at_probability(RULE_OUT_PROBABILITY)
+    }
+
     /// Daily dose -> the whole Annex C chain.
     ///
     /// # Errors
@@ -645,11 +674,19 @@ pub struct ShockExposure {
     pub scenario: AnnexC,
 }
 
-/// R factor at or above which an option is "ruled out by shocks" in
-/// comparisons: ISO 2631-5:2004 Annex C reads R > 1.2 as a high probability
-/// of an adverse health effect (R < 0.8 low). The 2018 Annex C gives
-/// probabilities instead; R = 1.2 is P = 35 % for the male reference.
-pub const R_RULE_OUT: f64 = 1.2;
+/// Probability of an adverse health effect (C.5) at or above which an
+/// option is "ruled out by shocks" in comparisons and fleets: 50 %, the
+/// boundary ISO 2631-5:2018 Annex C Table C.2 tabulates between moderate
+/// (10-50 %) and high (50-90 %) risk of injury, i.e. R >= 1.42 for the male
+/// and R >= 0.87 for the female reference ([`AnnexC::rule_out_r`]).
+///
+/// Before, the rule was R >= 1.2, the "high probability" bound of the
+/// *2004* edition's Annex C (R < 0.8 low, R > 1.2 high), whose R factor has
+/// other constants (S_u,i = 6.75 - 0.066 (b + i), static stress 0.25 MPa,
+/// m_z = 0.032). Applied to the 2018 R it meant P = 35 % for the male but
+/// P = 90 % for the female reference (Table C.2: R 1.20 is the female
+/// 90 % value), so the sexes were judged at different risks.
+pub const RULE_OUT_PROBABILITY: f64 = 0.5;
 
 /// Spinal response `A_z(t)` of a whole record by FFT with the exact analog
 /// conditioning x Formula (1) (the mean removed first, zero-padded by 10 s

@@ -265,8 +265,10 @@ pub fn fleet_summary_columns() -> Vec<Column<OptionSummary>> {
 pub fn fleet_legend(s: &mut String) {
     let _ = writeln!(
         s,
-        "shocks (ISO 2631-5:2018, seat top, tasks combined by Formula (5)): D_zd m/s^2, S_d MPa, R factor; ruled out when R >= {} (ISO 2631-5:2004 Annex C high probability); Clause 5 no = {}",
-        crate::metrics::iso2631_5::R_RULE_OUT,
+        "shocks (ISO 2631-5:2018, seat top, tasks combined by Formula (5)): D_zd m/s^2, S_d MPa, R factor; ruled out when the probability of an adverse effect is >= {:.0} % (Annex C Table C.2: R >= {:.2} male, {:.2} female); Clause 5 no = {}",
+        100.0 * crate::metrics::iso2631_5::RULE_OUT_PROBABILITY,
+        crate::metrics::iso2631_5::AnnexC::for_sex(crate::metrics::iso2631_5::Sex::Male).rule_out_r(),
+        crate::metrics::iso2631_5::AnnexC::for_sex(crate::metrics::iso2631_5::Sex::Female).rule_out_r(),
         crate::metrics::iso2631_5::INDICATIVE
     );
 }
