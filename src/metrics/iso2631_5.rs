@@ -51,7 +51,7 @@
 //! # Annex C (informative)
 //!
 //! Formula (C.1) `S_d = m_z D_zd` (MPa; `m_z` = 0.029 MPa per m/s^2 for the
-//! male reference, 0.025 for the female); (C.3) the R factor over `n` years
+//! male reference of 82 kg, 0.025 for the female of 64 kg); (C.3) the R factor over `n` years
 //! of `N` exposure days from age `b`:
 //! `R = [sum_{i=0}^{n-1} (S_d N^(1/6) / (S_u,i - S_stat))^6]^(1/6)`, with the
 //! static stress `S_stat = m_z g` and the age-dependent ultimate strength

@@ -43,6 +43,10 @@ pub const BAND_RANGE_HZ: (f64, f64) = (0.5, 80.0);
 /// f1 = 0.08 Hz).
 pub const MSDV_LOWEST_BAND_HZ: f64 = 0.08;
 
+/// Longest segment, samples (2^22: 32 MB per buffer; reached above
+/// 16.7 kHz for 0.08 Hz bands, where the resolution then coarsens).
+const MAX_SEGMENT_SAMPLES: usize = 1 << 22;
+
 /// Hop of the Welch segments, as a fraction of the segment length.
 const HOPS_PER_SEGMENT: usize = 4;
 /// `sum_j w^2(n - j hop)` for the periodic Hann window at hop `L/4`.
@@ -149,9 +153,9 @@ impl SpectrumAccumulator {
     fn with_band_index(fs: f64, lowest_band: i32) -> Self {
         let f_lo = ThirdOctave::from_index(lowest_band).nominal_hz;
         let secs = SEGMENT_SECONDS * BAND_RANGE_HZ.0 / f_lo;
-        let len = ((secs * fs).ceil().min(1e8) as usize)
+        let len = ((secs * fs).ceil().min(MAX_SEGMENT_SAMPLES as f64) as usize)
             .next_power_of_two()
-            .max(16);
+            .clamp(16, MAX_SEGMENT_SAMPLES);
         let window: Vec<f64> = (0..len)
             .map(|i| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * i as f64 / len as f64).cos())
             .collect();
