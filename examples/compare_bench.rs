@@ -21,26 +21,12 @@
 
 #[path = "bench_util/mod.rs"]
 mod bench_util;
-use bench_util::vm_hwm_kb;
+use bench_util::{children_cpu_s, vm_hwm_kb};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 use wbv::analysis::{analyze_source, AnalysisOptions};
 use wbv::terrain::{cab_source, TerrainSpec, Vehicle};
-
-/// CPU time (user + system) of all waited-for children so far, s: fields
-/// cutime and cstime of /proc/self/stat, in clock ticks (USER_HZ = 100 on
-/// Linux).
-fn children_cpu_s() -> f64 {
-    let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    // Fields after the parenthesised command name; cutime, cstime are 16, 17.
-    let rest = s.rsplit(')').next().unwrap_or("");
-    let f: Vec<f64> = rest
-        .split_whitespace()
-        .map(|x| x.parse().unwrap_or(0.0))
-        .collect();
-    (f.get(13).copied().unwrap_or(0.0) + f.get(14).copied().unwrap_or(0.0)) / 100.0
-}
 
 struct Run {
     wall_s: f64,

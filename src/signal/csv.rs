@@ -33,6 +33,7 @@
 //! gap filled is reported ([`GapSummary`]).
 
 use super::encoding;
+use super::fast::{FastRow, RowParser};
 #[cfg(test)]
 use super::layout::HeaderKind;
 use super::layout::{line_err, split, Delimiter, Layout, Origin, TimeColumn};
@@ -347,6 +348,8 @@ pub struct CsvSource {
     max_accel: f64,
     gaps: GapSummary,
     rate_note: Option<String>,
+    /// The fused row parser for the common case ([`super::fast`]).
+    fast: Option<FastRow>,
 }
 
 impl std::fmt::Debug for CsvSource {
@@ -380,6 +383,17 @@ impl CsvSource {
         path: &Path,
         inner: Box<dyn Read + Send>,
         opts: &CsvOptions,
+    ) -> Result<CsvSource> {
+        Self::from_reader_with(path, inner, opts, RowParser::Fused)
+    }
+
+    /// [`CsvSource::from_reader`] with the row parser chosen (the general
+    /// one alone is the reference the fused one is tested against).
+    pub fn from_reader_with(
+        path: &Path,
+        inner: Box<dyn Read + Send>,
+        opts: &CsvOptions,
+        parser: RowParser,
     ) -> Result<CsvSource> {
         let (text, encoding) = encoding::decode(path, inner)?;
         let mut lines = LineReader::new(text);
@@ -417,7 +431,11 @@ impl CsvSource {
             max_accel,
             gaps: GapSummary::default(),
             rate_note: None,
+            fast: None,
         };
+        if parser == RowParser::Fused {
+            src.fast = FastRow::new(&src.layout, max_accel);
+        }
         src.fill_lookahead()?;
         src.fix_rate(opts)?;
         if !opts.no_unit_check {
@@ -495,6 +513,12 @@ impl CsvSource {
         self.emitted
     }
 
+    /// Data rows the fused parser read ([`super::fast`]; the others went
+    /// through the general parser).
+    pub fn fused_rows(&self) -> u64 {
+        self.fast.as_ref().map_or(0, FastRow::accepted)
+    }
+
     fn parse_err(&self, line: u64, column: Option<usize>, message: String) -> Error {
         Error::Parse {
             path: self.path.clone(),
@@ -520,6 +544,10 @@ impl CsvSource {
                 None => continue,
                 Some(i) if line[i] == b'#' => continue,
                 _ => {}
+            }
+            if let Some((t, v)) = self.fast.as_mut().and_then(|f| f.parse(line)) {
+                self.rows += 1;
+                return Ok(Some((line_no, t, v)));
             }
             // `line` borrows the reader's buffer; parse_row needs &mut self
             // only for the field buffer, so split the borrow by hand

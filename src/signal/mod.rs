@@ -7,6 +7,7 @@
 
 pub mod csv;
 pub mod encoding;
+pub mod fast;
 pub mod layout;
 pub mod lines;
 mod notes;
@@ -17,6 +18,7 @@ pub use self::csv::{
     log_files_in, AxisColumn, ColumnRef, ColumnSpec, CsvInfo, CsvOptions, CsvSource, GapSummary,
     SourceColumn, Units,
 };
+pub use self::fast::RowParser;
 pub use self::layout::{Delimiter, Layout, Origin};
 pub use self::time::{TimeFormat, TimeUnit};
 

@@ -1,0 +1,400 @@
+//! A fused row parser for the common case of a text log: one pass over a
+//! data line that splits the fields and converts the numbers of the used
+//! columns (time, x, y, z) at once, specialised to the [`Layout`] found in
+//! the header (delimiter, decimal mark, column roles, unit factors).
+//!
+//! It only ever *accepts* a line or *declines* it. It accepts a line only
+//! when every needed cell is a plain decimal `[+-]digits[.digits]` (with
+//! `,` as the mark where the layout allows a decimal comma) that the
+//! general parser's fast path ([`super::lines::parse_f64`], Clinger 1990:
+//! one correctly rounded division `m / 10^k` of two exact values) would
+//! convert, and the value is within the plausibility bound. The result is
+//! then the same arithmetic as the general parser, so the same bits.
+//! Everything else — exponents, long mantissas, quotes, blanks it does not
+//! expect, missing or empty cells, `NaN`, values beyond the bound — is
+//! declined and goes to the general parser, which produces the row or the
+//! error, worded and located (line, column) as always. Line numbers come
+//! from the line reader in both cases, so every row keeps its file line.
+//!
+//! A file whose rows the fused parser keeps declining (numpy `savetxt`
+//! exponents, quoted cells) stops trying after [`GIVE_UP_AFTER`] declines
+//! outnumbering a quarter of the accepted rows, so the fallback costs at
+//! most a partial scan of a few lines.
+
+use super::layout::{Delimiter, Layout};
+use super::lines::POW10;
+use super::time::TimeFormat;
+
+/// Declines after which a parser that is mostly declining turns itself off.
+pub const GIVE_UP_AFTER: u64 = 64;
+
+/// Which row parser a [`super::CsvSource`] uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RowParser {
+    /// The fused parser for the common case, the general one for the rest
+    /// (same rows, same errors).
+    #[default]
+    Fused,
+    /// The general parser for every row (reference for tests and benchmarks).
+    General,
+}
+
+/// What the fused parser does with one column.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Role {
+    /// Not used: skipped (never converted).
+    Skip,
+    /// Numeric time column: value times the factor to seconds.
+    Time(f64),
+    /// Axis (index 0..3): value times the factor to m/s^2 (with the sign).
+    Axis(usize, f64),
+}
+
+/// The fused parser for one layout (immutable plan plus a decline counter).
+#[derive(Debug, Clone)]
+pub struct FastRow {
+    /// `None`: runs of blanks.
+    delim: Option<u8>,
+    decimal_comma: bool,
+    /// Role of every column up to the last one used.
+    roles: Vec<Role>,
+    max_accel: f64,
+    accepted: u64,
+    declined: u64,
+    enabled: bool,
+}
+
+/// A decoded cell: the value, and the index just past it.
+type Cell = Option<(f64, usize)>;
+
+impl FastRow {
+    /// The fused parser for `layout`, or `None` when the layout has a
+    /// date-time or time-of-day column (those stay with the general parser).
+    pub fn new(layout: &Layout, max_accel: f64) -> Option<FastRow> {
+        let mut roles = vec![Role::Skip; layout.needed_fields];
+        if let Some(tc) = &layout.time {
+            match tc.format {
+                TimeFormat::Numeric(u) => roles[tc.index] = Role::Time(u.to_s()),
+                TimeFormat::DateTime | TimeFormat::TimeOfDay => return None,
+            }
+        }
+        for (a, col) in layout.axes.iter().enumerate() {
+            if let Some(c) = col {
+                roles[c.index] = Role::Axis(a, c.scale);
+            }
+        }
+        let delim = match layout.delimiter {
+            Delimiter::Byte(b) => Some(b),
+            Delimiter::Whitespace => None,
+        };
+        // a delimiter that can be part of a number would make cells ambiguous
+        if delim.is_some_and(|d| d.is_ascii_digit() || matches!(d, b'+' | b'-' | b'.')) {
+            return None;
+        }
+        Some(FastRow {
+            delim,
+            decimal_comma: layout.decimal_comma,
+            roles,
+            max_accel,
+            accepted: 0,
+            declined: 0,
+            enabled: true,
+        })
+    }
+
+    /// Lines accepted so far.
+    pub fn accepted(&self) -> u64 {
+        self.accepted
+    }
+
+    /// True while the parser is trying lines (see [`GIVE_UP_AFTER`]).
+    pub fn enabled(&self) -> bool {
+        self.enabled
+    }
+
+    /// Parse a data line (not blank, not a comment) into (time s or NaN,
+    /// [x, y, z] m/s^2), or `None` to hand it to the general parser.
+    #[inline]
+    pub fn parse(&mut self, line: &[u8]) -> Option<(f64, [f64; 3])> {
+        if !self.enabled {
+            return None;
+        }
+        let r = match self.delim {
+            Some(d) => self.parse_delimited(line, d),
+            None => self.parse_blanks(line),
+        };
+        if r.is_some() {
+            self.accepted += 1;
+        } else {
+            self.declined += 1;
+            if self.declined >= GIVE_UP_AFTER && self.declined * 4 > self.accepted {
+                self.enabled = false;
+            }
+        }
+        r
+    }
+
+    /// Columns separated by one byte; blanks around a cell are allowed.
+    #[inline]
+    fn parse_delimited(&self, line: &[u8], d: u8) -> Option<(f64, [f64; 3])> {
+        let n = line.len();
+        let mut i = 0;
+        let mut t = f64::NAN;
+        let mut v = [0.0; 3];
+        let last = self.roles.len() - 1;
+        for (k, role) in self.roles.iter().enumerate() {
+            match *role {
+                Role::Skip => {
+                    // to the next delimiter; a quote changes the splitting
+                    while i < n && line[i] != d {
+                        if line[i] == b'"' {
+                            return None;
+                        }
+                        i += 1;
+                    }
+                }
+                Role::Time(f) => {
+                    let (x, e) = self.cell(line, i, d)?;
+                    t = x * f;
+                    i = e;
+                }
+                Role::Axis(a, f) => {
+                    let (x, e) = self.cell(line, i, d)?;
+                    v[a] = self.checked(x, f)?;
+                    i = e;
+                }
+            }
+            if k < last {
+                // the cell must end at a delimiter (more fields follow)
+                if i >= n || line[i] != d {
+                    return None;
+                }
+                i += 1;
+            } else if i < n && line[i] != d {
+                return None;
+            }
+        }
+        Some((t, v))
+    }
+
+    /// Columns separated by runs of blanks (leading blanks ignored).
+    #[inline]
+    fn parse_blanks(&self, line: &[u8]) -> Option<(f64, [f64; 3])> {
+        let n = line.len();
+        let mut i = 0;
+        let mut t = f64::NAN;
+        let mut v = [0.0; 3];
+        for role in &self.roles {
+            while i < n && (line[i] == b' ' || line[i] == b'\t') {
+                i += 1;
+            }
+            if i >= n {
+                return None;
+            }
+            match *role {
+                Role::Skip => {
+                    while i < n && line[i] != b' ' && line[i] != b'\t' {
+                        i += 1;
+                    }
+                }
+                Role::Time(f) => {
+                    let (x, e) = self.number(line, i, None)?;
+                    t = x * f;
+                    i = e;
+                }
+                Role::Axis(a, f) => {
+                    let (x, e) = self.number(line, i, None)?;
+                    v[a] = self.checked(x, f)?;
+                    i = e;
+                }
+            }
+            if i < n && line[i] != b' ' && line[i] != b'\t' {
+                return None;
+            }
+        }
+        Some((t, v))
+    }
+
+    /// The value in m/s^2 when it is finite and within the bound.
+    #[inline(always)]
+    fn checked(&self, x: f64, f: f64) -> Option<f64> {
+        let si = x * f;
+        // NaN fails the comparison too (finite x times a finite factor
+        // can still overflow)
+        (si.abs() <= self.max_accel && si.is_finite()).then_some(si)
+    }
+
+    /// A cell of a delimited row: blanks, a number, blanks.
+    #[inline(always)]
+    fn cell(&self, line: &[u8], mut i: usize, d: u8) -> Cell {
+        let n = line.len();
+        while i < n && line[i] == b' ' {
+            i += 1;
+        }
+        let (x, mut e) = self.number(line, i, Some(d))?;
+        while e < n && line[e] == b' ' {
+            e += 1;
+        }
+        Some((x, e))
+    }
+
+    /// `[+-]digits[.digits]` starting at `i`, ending at the delimiter, a
+    /// blank or the end of the line; the same value as
+    /// [`super::lines::parse_f64`] or `None`.
+    #[inline(always)]
+    fn number(&self, s: &[u8], mut i: usize, d: Option<u8>) -> Cell {
+        let n = s.len();
+        let neg = match s.get(i) {
+            Some(b'-') => {
+                i += 1;
+                true
+            }
+            Some(b'+') => {
+                i += 1;
+                false
+            }
+            _ => false,
+        };
+        let mut m: u64 = 0;
+        let mut digits = 0u32;
+        let start = i;
+        while i < n && s[i].is_ascii_digit() {
+            m = m.wrapping_mul(10).wrapping_add((s[i] - b'0') as u64);
+            i += 1;
+        }
+        digits += (i - start) as u32;
+        let mut frac = 0usize;
+        if i < n && (s[i] == b'.' || (self.decimal_comma && s[i] == b',' && d != Some(b','))) {
+            i += 1;
+            let f0 = i;
+            while i < n && s[i].is_ascii_digit() {
+                m = m.wrapping_mul(10).wrapping_add((s[i] - b'0') as u64);
+                i += 1;
+            }
+            frac = i - f0;
+            digits += frac as u32;
+        }
+        // at most 18 digits (leading zeros included) cannot overflow u64;
+        // the general parser decides anything longer
+        if digits == 0 || digits > 18 || m >= (1u64 << 53) || frac >= POW10.len() {
+            return None;
+        }
+        if i < n {
+            let c = s[i];
+            if !(c == b' ' || c == b'\t' || Some(c) == d) {
+                return None;
+            }
+        }
+        let v = m as f64 / POW10[frac];
+        Some((if neg { -v } else { v }, i))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::lines::parse_f64;
+    use super::*;
+
+    fn plain() -> FastRow {
+        FastRow {
+            delim: Some(b','),
+            decimal_comma: false,
+            roles: vec![Role::Axis(2, 1.0)],
+            max_accel: 1e300,
+            accepted: 0,
+            declined: 0,
+            enabled: true,
+        }
+    }
+
+    #[test]
+    fn numbers_are_those_of_the_general_parser() {
+        let p = plain();
+        for s in [
+            "0",
+            "-0",
+            "1",
+            "-1.5",
+            "0.1",
+            "0.3",
+            "123.456",
+            "9.80665",
+            "-0.000001",
+            "+4",
+            "1.",
+            ".5",
+            "-.25",
+            "0.1234567890123456",
+        ] {
+            let got = p.number(s.as_bytes(), 0, Some(b',')).map(|c| c.0.to_bits());
+            let want = parse_f64(s.as_bytes(), false).map(f64::to_bits);
+            assert_eq!(got, want, "{s}");
+        }
+        // declined (the general parser decides): exponents, long, junk
+        for s in [
+            "1e-3",
+            "2.5E2",
+            "12345678901234567890",
+            "0.1234567890123456789",
+            "0.12345678901234567",
+            "inf",
+            "NaN",
+            "",
+            "-",
+            ".",
+            "1.2.3",
+            "1x",
+            "9007199254740993",
+        ] {
+            assert_eq!(p.number(s.as_bytes(), 0, Some(b',')), None, "{s}");
+        }
+        for i in 0..20000u64 {
+            let s = format!("{}.{:05}", i / 7, (i * 7919) % 100000);
+            assert_eq!(
+                p.number(s.as_bytes(), 0, None).unwrap().0.to_bits(),
+                s.parse::<f64>().unwrap().to_bits(),
+                "{s}"
+            );
+        }
+    }
+
+    #[test]
+    fn rows_and_declines() {
+        let mut p = FastRow {
+            delim: Some(b';'),
+            decimal_comma: true,
+            roles: vec![Role::Time(1e-3), Role::Skip, Role::Axis(0, -2.0)],
+            max_accel: 10.0,
+            accepted: 0,
+            declined: 0,
+            enabled: true,
+        };
+        let (t, v) = p.parse(b"1500;abc; 0,25 ;extra").unwrap();
+        assert_eq!(t.to_bits(), (1500.0f64 * 1e-3).to_bits());
+        assert_eq!(v, [-0.5, 0.0, 0.0]);
+        for bad in [
+            &b"1500;abc"[..],
+            b"1500;abc;",
+            b"1500;\"a;b\";1",
+            b"1500;x;6",
+            b"1500;x;1e0",
+            b"1500 ms;x;1",
+        ] {
+            assert_eq!(p.parse(bad), None, "{}", String::from_utf8_lossy(bad));
+        }
+        let mut w = FastRow {
+            delim: None,
+            roles: vec![Role::Axis(0, 1.0), Role::Skip, Role::Axis(2, 1.0)],
+            ..p.clone()
+        };
+        assert_eq!(w.parse(b"  1,5\t x  -2 ").unwrap().1, [1.5, 0.0, -2.0]);
+        assert_eq!(w.parse(b"1 2"), None);
+        // a parser that keeps declining turns itself off
+        let mut q = plain();
+        for _ in 0..GIVE_UP_AFTER {
+            assert_eq!(q.parse(b"1e0"), None);
+        }
+        assert!(!q.enabled());
+        assert_eq!(q.parse(b"1"), None);
+    }
+}
