@@ -21,51 +21,12 @@
 
 #[path = "bench_util/mod.rs"]
 mod bench_util;
-use bench_util::{children_cpu_s, self_cpu_s, vm_hwm_kb};
+use bench_util::{children_cpu_s, noise, self_cpu_s, vm_hwm_kb, write_log};
 use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
 use wbv::analysis::{analyze_source, AnalysisOptions};
 use wbv::signal::{Block, CsvOptions, CsvSource, Record, RowParser, Source};
-
-fn noise(state: &mut u64) -> f64 {
-    // xorshift64*: deterministic, fast; sum of 4 uniforms ~ Gaussian-ish
-    let mut s = 0.0;
-    for _ in 0..4 {
-        *state ^= *state >> 12;
-        *state ^= *state << 25;
-        *state ^= *state >> 27;
-        let v = state.wrapping_mul(0x2545_F491_4F6C_DD1D);
-        s += (v >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
-    }
-    s
-}
-
-fn write_log(path: &Path, hours: f64, fs: f64) -> std::io::Result<u64> {
-    let n = (hours * 3600.0 * fs) as u64;
-    let f = std::fs::File::create(path)?;
-    let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
-    writeln!(w, "# wbv benchmark log, {hours} h at {fs} Hz")?;
-    writeln!(w, "time,x,y,z")?;
-    let mut st = 0x9E37_79B9_7F4A_7C15u64;
-    let (mut lx, mut ly, mut lz) = (0.0, 0.0, 0.0);
-    for i in 0..n {
-        // first-order low-pass noise (~5 Hz) + gravity on z
-        lx += 0.03 * (noise(&mut st) - lx);
-        ly += 0.03 * (noise(&mut st) - ly);
-        lz += 0.03 * (noise(&mut st) - lz);
-        writeln!(
-            w,
-            "{:.3},{:.5},{:.5},{:.5}",
-            i as f64 / fs,
-            4.0 * lx,
-            4.0 * ly,
-            9.81 + 6.0 * lz
-        )?;
-    }
-    w.flush()?;
-    Ok(n)
-}
 
 /// One run of a `wbv analyze` binary: wall s, CPU s, peak RSS MB, JSON.
 fn run_wbv(bin: &Path, log: &Path) -> (f64, f64, f64, serde_json::Value) {
@@ -147,7 +108,7 @@ fn main() {
     let log = dir.path().join("bench.csv");
 
     let t = Instant::now();
-    let rows = write_log(&log, hours, fs).expect("write log");
+    let rows = write_log(&log, hours * 3600.0, fs).expect("write log");
     let bytes = std::fs::metadata(&log).map(|m| m.len()).unwrap_or(0);
     println!(
         "log: {rows} rows, {:.0} MB, written in {:.1} s",

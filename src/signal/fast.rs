@@ -67,6 +67,57 @@ pub struct FastRow {
 /// A decoded cell: the value, and the index just past it.
 type Cell = Option<(f64, usize)>;
 
+/// 10^k as integers, k = 0..8.
+const POW10_U64: [u64; 8] = [1, 10, 100, 1_000, 10_000, 100_000, 1_000_000, 10_000_000];
+
+/// Eight bytes as a little-endian integer (the first byte lowest).
+#[inline(always)]
+fn load8(w: &[u8]) -> u64 {
+    let mut b = [0u8; 8];
+    b.copy_from_slice(w);
+    u64::from_le_bytes(b)
+}
+
+/// The run of ASCII digits starting at `i` (at most 8 looked at): its value
+/// and length. Eight bytes are loaded at once (zero padded at the end of
+/// the line) and converted with the SWAR reduction of Lemire's
+/// "parse eight digits" (multiply-and-shift pairs, quads, octets).
+#[inline(always)]
+fn digits8(s: &[u8], i: usize) -> (u64, usize) {
+    let n = s.len();
+    let x = if i + 8 <= n {
+        load8(&s[i..i + 8])
+    } else if n >= 8 && i <= n {
+        // the last 8 bytes of the line, shifted so byte i comes first and
+        // zeros (non-digits) follow the end of the line
+        load8(&s[n - 8..])
+            .checked_shr(8 * (i + 8 - n) as u32)
+            .unwrap_or(0)
+    } else {
+        let mut b = [0u8; 8];
+        for (k, &c) in s.get(i..).unwrap_or(&[]).iter().enumerate() {
+            b[k] = c;
+        }
+        u64::from_le_bytes(b)
+    };
+    // byte - '0': digits give 0..=9; a borrow only runs into bytes after
+    // the first non-digit, which are not used
+    let d = x.wrapping_sub(0x3030_3030_3030_3030);
+    // non-digit bytes: >= 10 (adding 0x76 sets the top bit) or wrapped
+    // (top bit already set)
+    let non = (d.wrapping_add(0x7676_7676_7676_7676) | d) & 0x8080_8080_8080_8080;
+    let k = (non.trailing_zeros() / 8) as usize;
+    if k == 0 {
+        return (0, 0);
+    }
+    // keep the k digits, most significant first, in the top bytes
+    let mut v = d << (8 * (8 - k));
+    v = (v.wrapping_mul(10).wrapping_add(v >> 8)) & 0x00FF_00FF_00FF_00FF;
+    v = (v.wrapping_mul(100).wrapping_add(v >> 16)) & 0x0000_FFFF_0000_FFFF;
+    v = v.wrapping_mul(10000).wrapping_add(v >> 32) & 0xFFFF_FFFF;
+    (v, k)
+}
+
 impl FastRow {
     /// The fused parser for `layout`, or `None` when the layout has a
     /// date-time or time-of-day column (those stay with the general parser).
@@ -240,9 +291,58 @@ impl FastRow {
 
     /// `[+-]digits[.digits]` starting at `i`, ending at the delimiter, a
     /// blank or the end of the line; the same value as
-    /// [`super::lines::parse_f64`] or `None`.
+    /// [`super::lines::parse_f64`] or `None`. Up to 7 integer and 7
+    /// fraction digits are converted 8 bytes at a time ([`digits8`]); a
+    /// longer run goes digit by digit ([`FastRow::number_scalar`]), with
+    /// the same result.
     #[inline(always)]
-    fn number(&self, s: &[u8], mut i: usize, d: Option<u8>) -> Cell {
+    fn number(&self, s: &[u8], i: usize, d: Option<u8>) -> Cell {
+        let n = s.len();
+        let mut j = i;
+        let neg = match s.get(j) {
+            Some(b'-') => {
+                j += 1;
+                true
+            }
+            Some(b'+') => {
+                j += 1;
+                false
+            }
+            _ => false,
+        };
+        let (int, ki) = digits8(s, j);
+        if ki == 8 {
+            return self.number_scalar(s, i, d);
+        }
+        j += ki;
+        let (mut m, mut frac) = (int, 0usize);
+        if j < n && (s[j] == b'.' || (self.decimal_comma && s[j] == b',' && d != Some(b','))) {
+            j += 1;
+            let (f, kf) = digits8(s, j);
+            if kf == 8 {
+                return self.number_scalar(s, i, d);
+            }
+            m = int * POW10_U64[kf] + f;
+            frac = kf;
+            j += kf;
+        }
+        // ki + frac <= 14 digits: no overflow, frac within POW10
+        if ki + frac == 0 || m >= (1u64 << 53) {
+            return None;
+        }
+        if j < n {
+            let c = s[j];
+            if !(c == b' ' || c == b'\t' || Some(c) == d) {
+                return None;
+            }
+        }
+        let v = m as f64 / POW10[frac];
+        Some((if neg { -v } else { v }, j))
+    }
+
+    /// [`FastRow::number`] digit by digit (any length up to 18 digits).
+    #[inline(never)]
+    fn number_scalar(&self, s: &[u8], mut i: usize, d: Option<u8>) -> Cell {
         let n = s.len();
         let neg = match s.get(i) {
             Some(b'-') => {
@@ -355,6 +455,47 @@ mod tests {
                 s.parse::<f64>().unwrap().to_bits(),
                 "{s}"
             );
+        }
+    }
+
+    #[test]
+    fn eight_at_a_time_equals_digit_by_digit() {
+        let p = FastRow {
+            decimal_comma: true,
+            delim: Some(b';'),
+            ..plain()
+        };
+        let mut st = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = |m: u64| {
+            st ^= st << 13;
+            st ^= st >> 7;
+            st ^= st << 17;
+            st % m
+        };
+        let ends = [";", " ", "\t", "", "x", ".", ",", "e5", "/", ":"];
+        for _ in 0..200_000 {
+            let mut t = String::new();
+            match next(4) {
+                0 => t.push('-'),
+                1 => t.push('+'),
+                _ => {}
+            }
+            for _ in 0..next(11) {
+                t.push((b'0' + next(10) as u8) as char);
+            }
+            if next(3) > 0 {
+                t.push(if next(2) == 0 { '.' } else { ',' });
+                for _ in 0..next(11) {
+                    t.push((b'0' + next(10) as u8) as char);
+                }
+            }
+            t.push_str(ends[next(ends.len() as u64) as usize]);
+            let b = t.as_bytes();
+            let fast = p.number(b, 0, Some(b';')).map(|(v, e)| (v.to_bits(), e));
+            let slow = p
+                .number_scalar(b, 0, Some(b';'))
+                .map(|(v, e)| (v.to_bits(), e));
+            assert_eq!(fast, slow, "{t}");
         }
     }
 
