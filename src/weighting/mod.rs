@@ -56,7 +56,7 @@
 //! chosen to minimise the `|W|`-weighted phase error over the bands of the
 //! range: residual <= 0.2 deg over 0.5-80 Hz at 1 kHz for all weightings
 //! (0.8 deg at 500 Hz; 7-23 deg at the 80 Hz band for fs = 180-200 Hz).
-//! So the IIR output matches the exact frequency-domain result sample by
+//! So the IIR output matches the frequency-domain result ([`weight_fft`]) sample by
 //! sample (0.1-0.5 % r.m.s. difference on white noise; Wj 2.6 %, see
 //! tests).
 //!
@@ -83,8 +83,8 @@
 //! 89.1 Hz, so fs must exceed 178.25 Hz ([`Weighting::min_sample_rate`]);
 //! for `Wf` (0.1-0.5 Hz) the limit is 1.12 Hz. Between the minimum and
 //! about 500 Hz the top bands deviate by up to 0.28 dB (see above): check
-//! [`worst_deviation_db`] and report. The exact frequency-domain mode
-//! [`weight_fft`] has no minimum rate.
+//! [`worst_deviation_db`] and report. The frequency-domain mode
+//! [`weight_fft`] (analog response applied by FFT) has no minimum rate.
 //!
 //! # Speed
 //!
@@ -113,7 +113,7 @@ pub use accuracy::{band_deviation_db, worst_deviation_db, BandDeviation};
 pub use bands::{third_octave_bands, ThirdOctave};
 pub(crate) use design::design_section;
 pub use design::{Sos, SosPlan, MAX_SECTIONS};
-pub use fft::weight_fft;
+pub use fft::{weight_fft, weight_fft_held, HOLD_SECONDS};
 pub use filter::SosFilter;
 
 use crate::error::{Error, Result};
@@ -299,13 +299,7 @@ impl Weighting {
     /// `f_hz <= 0` or non-finite gives 0 (the band-limiting high pass blocks
     /// DC).
     pub fn analog_response(self, f_hz: f64) -> Complex64 {
-        if !(f_hz > 0.0 && f_hz.is_finite()) {
-            return Complex64::new(0.0, 0.0);
-        }
-        let s = Complex64::new(0.0, 2.0 * PI * f_hz);
-        analog_sections(self)
-            .iter()
-            .fold(Complex64::new(1.0, 0.0), |acc, sec| acc * sec.eval(s))
+        cascade_response(&analog_sections(self), f_hz)
     }
 
     /// Weighting factor `|H(j 2 pi f)|` (ISO 2631-1 Tables 3/4 tabulate it
@@ -331,6 +325,19 @@ impl AnalogSection {
         let d = self.den[0] + s * (self.den[1] + s * self.den[2]);
         n / d
     }
+}
+
+/// `H(j 2 pi f)` of a cascade of analog sections (their product, in
+/// order); `f_hz <= 0` or non-finite gives 0. Build the sections once
+/// ([`analog_sections`]) when evaluating many frequencies.
+pub(crate) fn cascade_response(sections: &[AnalogSection], f_hz: f64) -> Complex64 {
+    if !(f_hz > 0.0 && f_hz.is_finite()) {
+        return Complex64::new(0.0, 0.0);
+    }
+    let s = Complex64::new(0.0, 2.0 * PI * f_hz);
+    sections
+        .iter()
+        .fold(Complex64::new(1.0, 0.0), |acc, sec| acc * sec.eval(s))
 }
 
 /// The analog factors of `w`, high pass first (so that in the digital
