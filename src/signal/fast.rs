@@ -138,8 +138,11 @@ impl FastRow {
             Delimiter::Byte(b) => Some(b),
             Delimiter::Whitespace => None,
         };
-        // a delimiter that can be part of a number would make cells ambiguous
-        if delim.is_some_and(|d| d.is_ascii_digit() || matches!(d, b'+' | b'-' | b'.')) {
+        // a delimiter that can be part of a number, a blank (cells are
+        // trimmed of blanks) or a quote would make cells ambiguous
+        if delim
+            .is_some_and(|d| d.is_ascii_digit() || matches!(d, b'+' | b'-' | b'.' | b' ' | b'"'))
+        {
             return None;
         }
         Some(FastRow {
