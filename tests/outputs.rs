@@ -869,3 +869,116 @@ fn report_chart_titles_use_the_curves_mass() {
     assert!(html.contains("Transmissibility at 95 kg"));
     assert!(!html.contains("Transmissibility at 60 kg"));
 }
+
+// ------------------------------------------------------ charts read back
+
+/// The bars of one grouped-bar chart (`<figure id="ID">`), read back from its
+/// SVG: each bar's value in chart units, from its pixel height scaled by the
+/// dashed ELV line (`elv` in chart units; bars start at 0). Bars are listed
+/// in drawing order (series by series, groups in order); the background and
+/// legend swatches (which do not stand on the baseline) are left out.
+/// Returns the values and the chart units per pixel.
+fn bars_read_back(html: &str, id: &str, elv: f64) -> (Vec<f64>, f64) {
+    let at = html
+        .find(&format!("id=\"{id}\""))
+        .unwrap_or_else(|| panic!("no figure {id}"));
+    let fig = &html[at..];
+    let fig = &fig[..fig.find("</figure>").unwrap()];
+    let tags = |name: &'static str| {
+        fig.match_indices(name)
+            .map(|(i, _)| &fig[i..i + fig[i..].find('>').unwrap()])
+    };
+    let attr = |tag: &str, name: &str| -> f64 {
+        let k = format!(" {name}=\"");
+        let i = tag.find(&k).unwrap_or_else(|| panic!("{tag}: no {name}")) + k.len();
+        tag[i..i + tag[i..].find('"').unwrap()].parse().unwrap()
+    };
+    let rects: Vec<(f64, f64)> = tags("<rect ")
+        .filter(|t| !t.contains("fill=\"#FFFFFF\""))
+        .map(|t| (attr(t, "y"), attr(t, "height")))
+        .collect();
+    // the baseline: the bottom most bars share
+    let bottoms: Vec<i64> = rects.iter().map(|(y, h)| (y + h) as i64).collect();
+    let base = *bottoms
+        .iter()
+        .max_by_key(|b| bottoms.iter().filter(|c| c == b).count())
+        .unwrap() as f64;
+    let elv_tag = tags("<polyline ")
+        .find(|t| t.contains("stroke=\"#C80000\""))
+        .expect("dashed ELV line");
+    let p = elv_tag.find("points=\"").unwrap() + 8;
+    let first = elv_tag[p..].split_whitespace().next().unwrap();
+    let elv_y: f64 = first.split(',').nth(1).unwrap().parse().unwrap();
+    let px_per_unit = (base - elv_y) / elv;
+    let values = rects
+        .iter()
+        .filter(|(y, h)| ((y + h) - base).abs() < 0.5)
+        .map(|(_, h)| h / px_per_unit)
+        .collect();
+    (values, 1.0 / px_per_unit)
+}
+
+/// Compare read-back bar values with the JSON values to the pixel grid:
+/// plotters rounds each edge to a whole pixel, so a bar's height is within
+/// 1 px of its value and the scale (from the ELV line, also rounded) within
+/// 0.5 px of the ELV's height, an error that grows with the value.
+fn check_bars(ctx: &str, (got, unit_per_px): (Vec<f64>, f64), want: &[f64], elv: f64) {
+    assert_eq!(
+        got.len(),
+        want.len(),
+        "{ctx}: bars {got:?} vs JSON {want:?}"
+    );
+    for (i, (g, w)) in got.iter().zip(want).enumerate() {
+        let tol = unit_per_px * (1.0 + 0.5 * w / elv);
+        assert!(
+            (g - w).abs() <= tol,
+            "{ctx}: bar {i} reads {g:.4}, JSON {w:.4} (tolerance {tol:.4})"
+        );
+    }
+}
+
+#[test]
+fn comparison_and_fleet_bar_charts_show_the_json_values() {
+    let c = comparison_on(lab_floor(), Limits::default(), false);
+    let html = report::html::render_html(&c, "t").unwrap();
+    let l = Limits::default();
+    type Pick = fn(&wbv::compare::SeatResult) -> f64;
+    // series = seat options, groups = masses (drawing order)
+    let picks: [(&str, f64, Pick); 2] = [
+        ("a8-bars", l.elv_a8, |r| r.a8),
+        ("vdv-bars", l.elv_vdv, |r| r.vdv),
+    ];
+    for (id, elv, pick) in picks {
+        let want: Vec<f64> = c
+            .seats
+            .iter()
+            .flat_map(|s| c.masses_kg.iter().map(|&m| pick(c.get(s, m).unwrap())))
+            .collect();
+        let got = bars_read_back(&html, id, elv);
+        check_bars(&format!("compare {id}"), got, &want, elv);
+    }
+    let f = fleet(Limits::default());
+    let html = report::html::render_fleet_html(&f, "t").unwrap();
+    let seats: Vec<String> = f.summary.iter().map(|s| s.seat.clone()).collect();
+    for (i, (id, elv)) in report::html::FLEET_CHARTS
+        .iter()
+        .zip([l.elv_a8, l.elv_vdv])
+        .enumerate()
+    {
+        let want: Vec<f64> = seats
+            .iter()
+            .flat_map(|s| {
+                f.operators.iter().map(move |o| {
+                    let d = o.options.iter().find(|d| &d.seat == s).unwrap();
+                    if i == 0 {
+                        d.a8
+                    } else {
+                        d.vdv
+                    }
+                })
+            })
+            .collect();
+        let got = bars_read_back(&html, id, elv);
+        check_bars(&format!("fleet {id}"), got, &want, elv);
+    }
+}
