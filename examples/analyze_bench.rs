@@ -98,36 +98,18 @@ fn main() {
     // 1. Whole path: the real binary.
     let exe = std::env::current_exe().unwrap();
     let wbv = exe.parent().unwrap().parent().unwrap().join("wbv");
-    if wbv.exists() {
-        let t = Instant::now();
-        let mut child = std::process::Command::new(&wbv)
-            .args(["analyze", log.to_str().unwrap(), "--format", "json"])
-            .stdout(std::process::Stdio::piped())
-            .spawn()
-            .expect("spawn wbv");
-        let pid = child.id();
-        let mut hwm = 0;
-        loop {
-            if let Some(v) = vm_hwm_kb(pid) {
-                hwm = hwm.max(v);
-            }
-            if child.try_wait().unwrap().is_some() {
-                break;
-            }
-            std::thread::sleep(std::time::Duration::from_millis(20));
-        }
-        let out = child.wait_with_output().unwrap();
-        let wall = t.elapsed().as_secs_f64();
-        assert!(out.status.success(), "wbv analyze failed");
+    let t_whole = if wbv.exists() {
+        let wall = whole_path(&wbv, &log);
         println!(
-            "whole path `wbv analyze`: {wall:.2} s, {:.2} M rows/s, peak RSS {:.1} MB (polled VmHWM), {:.1}x the raw read time",
+            "whole path `wbv analyze`: {wall:.2} s, {:.2} M rows/s, {:.1}x the raw read time",
             rows as f64 / wall / 1e6,
-            hwm as f64 / 1024.0,
             wall / t_read
         );
+        Some(wall)
     } else {
         println!("(build the binary first: cargo build --release; skipping the whole-path run)");
-    }
+        None
+    };
 
     // 2. Parsing alone.
     let t = Instant::now();
@@ -178,6 +160,14 @@ fn main() {
         m_ws as f64 / t_ws / 1e6,
         t_ws / t_parse
     );
+    if let Some(t_comma) = t_whole {
+        let wall = whole_path(&wbv, &ws);
+        println!(
+            "whole path `wbv analyze` on the blank-separated log: {wall:.2} s, {:.2} M rows/s, {:.2}x the comma time",
+            rows as f64 / wall / 1e6,
+            wall / t_comma
+        );
+    }
     let _ = std::fs::remove_file(&ws);
 
     // 3. Kernel alone: 3 axes x 10 M samples in memory.
@@ -197,6 +187,20 @@ fn main() {
     let a = analyze_source(&mut rec, &AnalysisOptions::default(), None).expect("analyze");
     let t_kernel = t.elapsed().as_secs_f64();
     std::hint::black_box(a);
+    // the same without the data-quality checks (peak, spikes, runs)
+    rec.rewind();
+    let bare = AnalysisOptions {
+        quality: None,
+        ..AnalysisOptions::default()
+    };
+    let t = Instant::now();
+    let a = analyze_source(&mut rec, &bare, None).expect("analyze");
+    let t_bare = t.elapsed().as_secs_f64();
+    std::hint::black_box(a);
+    println!(
+        "data-quality checks: kernel {:.2}x the time without them ({t_kernel:.2} s vs {t_bare:.2} s)",
+        t_kernel / t_bare
+    );
     let axis_samples = 3.0 * m as f64;
     println!(
         "weighting+metrics kernel (1 thread): {:.1} M axis-samples/s ({:.1}x the time of a plain sum of squares, which runs {:.0} M/s)",
@@ -204,4 +208,38 @@ fn main() {
         t_kernel / t_base,
         axis_samples / t_base / 1e6
     );
+}
+
+/// Run the real `wbv analyze` on `log`; wall time, s (peak RSS printed).
+fn whole_path(wbv: &Path, log: &Path) -> f64 {
+    let t = Instant::now();
+    let mut child = std::process::Command::new(wbv)
+        .args(["analyze", log.to_str().unwrap(), "--format", "json"])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .expect("spawn wbv");
+    let pid = child.id();
+    let mut hwm = 0;
+    loop {
+        if let Some(v) = vm_hwm_kb(pid) {
+            hwm = hwm.max(v);
+        }
+        if child.try_wait().unwrap().is_some() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let out = child.wait_with_output().unwrap();
+    let wall = t.elapsed().as_secs_f64();
+    assert!(
+        out.status.success(),
+        "wbv analyze failed on {}",
+        log.display()
+    );
+    println!(
+        "  ({}: peak RSS {:.1} MB, polled VmHWM)",
+        log.display(),
+        hwm as f64 / 1024.0
+    );
+    wall
 }

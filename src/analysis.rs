@@ -21,6 +21,7 @@ use crate::metrics::{
     AxisAccumulator, AxisMetrics, RunningMethod, CREST_FACTOR_LIMIT, DEFAULT_TAU_S,
     MTVV_RATIO_LIMIT, VDV_RATIO_LIMIT,
 };
+use crate::signal::quality::{AxisQuality, QualityDetector, QualityOptions};
 pub use crate::signal::Axis;
 use crate::signal::{Block, Source};
 use crate::weighting::{self, SosPlan, Weighting};
@@ -88,6 +89,9 @@ pub struct AnalysisOptions {
     /// Keep the energies of consecutive segments of this length, s (for the
     /// sampling uncertainty of `wbv assess`); None: not kept.
     pub segment_s: Option<f64>,
+    /// Data-quality checks (peak position, spikes, clipping, flat-lines,
+    /// dropouts; [`crate::signal::quality`]); None: not run.
+    pub quality: Option<QualityOptions>,
 }
 
 impl Default for AnalysisOptions {
@@ -106,6 +110,7 @@ impl Default for AnalysisOptions {
             msdv: false,
             comfort: None,
             segment_s: None,
+            quality: Some(QualityOptions::default()),
         }
     }
 }
@@ -153,9 +158,61 @@ pub enum Advisory {
     MtvvRatio { ratio: f64 },
     /// VDV/(a_w T^1/4) above 1.75 (ISO 2631-1 6.3.3, eq. (7)): report VDV as well.
     VdvRatio { ratio: f64 },
+    /// A data-quality finding ([`crate::signal::quality`]): `count` runs of
+    /// `kind`, the first at `first_time_s` (input-file line `first_line`).
+    Quality {
+        kind: QualityKind,
+        count: u64,
+        first_time_s: f64,
+        first_line: Option<u64>,
+    },
     /// Any other advisory (from another stage, or an older JSON file).
     Other(String),
 }
+
+/// The kinds of data-quality advisory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum QualityKind {
+    Spike,
+    Clipping,
+    FlatLine,
+    Dropout,
+}
+
+impl QualityKind {
+    const ALL: [QualityKind; 4] = [
+        QualityKind::Spike,
+        QualityKind::Clipping,
+        QualityKind::FlatLine,
+        QualityKind::Dropout,
+    ];
+
+    /// What is counted (the text of the advisory).
+    fn label(self) -> &'static str {
+        match self {
+            QualityKind::Spike => "isolated spike",
+            QualityKind::Clipping => "clipped run",
+            QualityKind::FlatLine => "flat run",
+            QualityKind::Dropout => "dropout",
+        }
+    }
+
+    /// What it does to the result, and what to do.
+    fn consequence(self) -> &'static str {
+        match self {
+            QualityKind::Spike => {
+                "check the log: a corrupted sample inflates VDV, MTVV and the peak"
+            }
+            QualityKind::Clipping => {
+                "the logger's range may be too small: a_w, VDV and MTVV are then underestimated"
+            }
+            QualityKind::FlatLine => "a stalled sensor or a repeated reading: check the log",
+            QualityKind::Dropout => "runs of exact zeros, likely lost readings: check the log",
+        }
+    }
+}
+
+const QUALITY_TEXT: &str = "data quality: ";
 
 const CREST_TEXT: &str = "crest factor ";
 const MTVV_TEXT: &str = "MTVV/a_w = ";
@@ -182,12 +239,57 @@ impl Advisory {
         v
     }
 
-    /// Machine-readable kind: `crest_factor`, `mtvv_ratio`, `vdv_ratio`, `other`.
+    /// The data-quality advisories of one axis (empty when clean), in the
+    /// order spikes, clipping, flat-lines, dropouts.
+    pub fn of_quality(q: &AxisQuality) -> Vec<Advisory> {
+        let lists = [
+            (q.spike_count, q.spikes.first().map(|s| (s.time_s, s.line))),
+            (
+                q.clipped_run_count,
+                q.clipped_runs.first().map(|r| (r.time_s, r.line)),
+            ),
+            (
+                q.flat_run_count,
+                q.flat_runs.first().map(|r| (r.time_s, r.line)),
+            ),
+            (
+                q.dropout_count,
+                q.dropouts.first().map(|r| (r.time_s, r.line)),
+            ),
+        ];
+        QualityKind::ALL
+            .into_iter()
+            .zip(lists)
+            .filter_map(|(kind, (count, first))| {
+                let (first_time_s, first_line) = first?;
+                (count > 0).then_some(Advisory::Quality {
+                    kind,
+                    count,
+                    first_time_s,
+                    first_line,
+                })
+            })
+            .collect()
+    }
+
+    /// True for a data-quality advisory (not an ISO 2631-1 one).
+    pub fn is_quality(&self) -> bool {
+        matches!(self, Advisory::Quality { .. })
+    }
+
+    /// Machine-readable kind: `crest_factor`, `mtvv_ratio`, `vdv_ratio`,
+    /// `spike`, `clipping`, `flat_line`, `dropout`, `other`.
     pub fn kind(&self) -> &'static str {
         match self {
             Advisory::CrestFactor { .. } => "crest_factor",
             Advisory::MtvvRatio { .. } => "mtvv_ratio",
             Advisory::VdvRatio { .. } => "vdv_ratio",
+            Advisory::Quality { kind, .. } => match kind {
+                QualityKind::Spike => "spike",
+                QualityKind::Clipping => "clipping",
+                QualityKind::FlatLine => "flat_line",
+                QualityKind::Dropout => "dropout",
+            },
             Advisory::Other(_) => "other",
         }
     }
@@ -208,6 +310,22 @@ impl std::fmt::Display for Advisory {
                 f,
                 "{VDV_TEXT}{ratio:.2} > {VDV_RATIO_LIMIT} (ISO 2631-1 6.3.3, eq. (7)): report VDV as well as a_w"
             ),
+            Advisory::Quality {
+                kind,
+                count,
+                first_time_s,
+                first_line,
+            } => {
+                write!(
+                    f,
+                    "{QUALITY_TEXT}{} x {count}, first at {first_time_s:.3} s",
+                    kind.label()
+                )?;
+                if let Some(l) = first_line {
+                    write!(f, " (line {l})")?;
+                }
+                write!(f, "; {}", kind.consequence())
+            }
             Advisory::Other(s) => f.write_str(s),
         }
     }
@@ -228,11 +346,31 @@ impl std::str::FromStr for Advisory {
             num(r).map(|ratio| Advisory::MtvvRatio { ratio })
         } else if let Some(r) = s.strip_prefix(VDV_TEXT) {
             num(r).map(|ratio| Advisory::VdvRatio { ratio })
+        } else if let Some(r) = s.strip_prefix(QUALITY_TEXT) {
+            parse_quality(r)
         } else {
             None
         };
         Ok(parsed.unwrap_or_else(|| Advisory::Other(s.to_string())))
     }
+}
+
+/// Read the text of an [`Advisory::Quality`] after its prefix.
+fn parse_quality(r: &str) -> Option<Advisory> {
+    let (label, rest) = r.split_once(" x ")?;
+    let kind = QualityKind::ALL.into_iter().find(|k| k.label() == label)?;
+    let (count, rest) = rest.split_once(", first at ")?;
+    let (t, rest) = rest.split_once(" s")?;
+    let first_line = match rest.strip_prefix(" (line ") {
+        Some(l) => Some(l.split_once(')')?.0.parse().ok()?),
+        None => None,
+    };
+    Some(Advisory::Quality {
+        kind,
+        count: count.parse().ok()?,
+        first_time_s: t.parse().ok()?,
+        first_line,
+    })
 }
 
 impl Serialize for Advisory {
@@ -273,6 +411,10 @@ pub struct AxisResult {
     /// Largest deviation of the digital weighting from the analog Annex A
     /// response over the 1/3-octave bands up to 80 Hz (or Nyquist), dB.
     pub weighting_max_deviation_db: f64,
+    /// Data quality: peak position, spikes, clipping, flat-lines, dropouts
+    /// (with `quality`).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub quality: Option<AxisQuality>,
     /// ISO 2631-5:2018 Clause 5 dose (z only, with `shocks`).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub iso2631_5: Option<ShockDose>,
@@ -352,6 +494,8 @@ struct Chain {
     shock: Option<ShockAccumulator>,
     /// MSDV_z (z with `msdv`).
     msdv: Option<MsdvAccumulator>,
+    /// Data-quality checks on the raw samples (with `quality`).
+    quality: Option<QualityDetector>,
 }
 
 /// Duration over which the start value of the weighting filters is
@@ -491,6 +635,9 @@ impl AnalysisSink {
         if let Some(c) = &opts.shocks {
             c.validate()?;
         }
+        if let Some(q) = &opts.quality {
+            q.validate()?;
+        }
         if let Some(p) = opts.comfort {
             let w = p.weightings();
             for i in 0..3 {
@@ -565,6 +712,7 @@ impl AnalysisSink {
                 deviation_db,
                 shock: if i == z { shock.take() } else { None },
                 msdv: if i == z { msdv.take() } else { None },
+                quality: opts.quality.map(|q| QualityDetector::new(fs, q)),
             });
         }
         if chains.iter().all(|c| c.is_none()) {
@@ -587,6 +735,9 @@ impl AnalysisSink {
             };
             let raw = &block.channels[i];
             if !raw.is_empty() {
+                if let Some(q) = chain.quality.as_mut() {
+                    q.push(raw, &block.lines);
+                }
                 chain.push(raw);
             }
         }
@@ -630,7 +781,7 @@ impl AnalysisSink {
         }
         let opts = &self.opts;
         let mut axes = BTreeMap::new();
-        for (i, chain) in self.chains.iter().enumerate() {
+        for (i, chain) in self.chains.iter_mut().enumerate() {
             let Some(chain) = chain else { continue };
             let metrics = chain.acc.finish(opts.running).map_err(|e| match e {
                 Error::Input { message, .. } => Error::Input {
@@ -642,12 +793,18 @@ impl AnalysisSink {
             let w = opts.weightings[i];
 
             let spectrum = chain.spectrum.as_ref().map(|s| s.finish(w));
+            let quality = chain.quality.take().map(|q| q.finish());
+            let mut advisories = Advisory::of_metrics(&metrics);
+            if let Some(q) = &quality {
+                advisories.extend(Advisory::of_quality(q));
+            }
             axes.insert(
                 Axis::ALL[i],
                 AxisResult {
                     weighting: w.to_string(),
                     k: opts.k[i],
-                    advisories: Advisory::of_metrics(&metrics),
+                    advisories,
+                    quality,
                     running_rms_1s: chain.acc.history().map(|h| h.to_vec()),
                     segments: chain.acc.segments().cloned(),
                     spectrum,
@@ -937,6 +1094,18 @@ mod tests {
             Advisory::MtvvRatio { ratio: 1.75 },
             Advisory::VdvRatio { ratio: 2.25 },
             Advisory::Other("clipping at 3.2 s".into()),
+            Advisory::Quality {
+                kind: QualityKind::Spike,
+                count: 3,
+                first_time_s: 12.25,
+                first_line: Some(6131),
+            },
+            Advisory::Quality {
+                kind: QualityKind::Dropout,
+                count: 1,
+                first_time_s: 0.5,
+                first_line: None,
+            },
         ] {
             let json = serde_json::to_string(&a).unwrap();
             assert!(json.starts_with('"'), "{json}");

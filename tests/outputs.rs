@@ -366,12 +366,29 @@ fn axis_metrics_csv_and_table_match_the_json() {
     ] {
         day[k] = Value::Null;
     }
+    // the data-quality columns (CSV only) read axes.<ax>.quality
+    let qcols = schema::axis_quality();
+    let qkeys = keys(&qcols);
+    day["quality"] = Value::Object(qkeys.iter().map(|k| (k.to_string(), Value::Null)).collect());
     json.push(day);
     let cols = schema::axis_metrics();
-    let map = |k: &str| format!("/{k}");
+    let map = |k: &str| {
+        if qkeys.contains(&k) {
+            format!("/quality/{k}")
+        } else {
+            format!("/{k}")
+        }
+    };
     let (header, rows) = parse_csv(&report::analysis_csv(&a).unwrap());
-    assert_eq!(header, keys(&cols));
-    check_rows("analysis CSV", &keys(&cols), &rows, &json, &map, true);
+    let all: Vec<&str> = keys(&cols)
+        .into_iter()
+        .chain(qkeys.iter().copied())
+        .collect();
+    assert_eq!(header, all);
+    check_rows("analysis CSV", &all, &rows, &json, &map, true);
+    // a smooth burst is no data-quality finding (negative control)
+    assert_eq!(j["axes"]["z"]["quality"]["spike_count"], 0);
+    assert!(j["axes"]["z"]["quality"]["peak_line"].is_null());
     let text = report::analysis_table(&a);
     let rows = parse_text_table(&text, &table_header(&cols[1..]), json.len());
     check_rows(

@@ -109,6 +109,11 @@ pub struct Quality {
     /// Plain-language flags (empty when none).
     pub flags: Vec<String>,
     pub representative: RepresentativeCheck,
+    /// The data-quality checks of the log per axis (peak position, spikes,
+    /// clipping, flat-lines, dropouts; as `axes.<ax>.quality` of `wbv
+    /// analyze`); empty for typed-in values.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub axes: BTreeMap<String, crate::signal::quality::AxisQuality>,
 }
 
 /// Results of one operation of the day.
@@ -301,6 +306,7 @@ pub fn run(f: &AssessmentFile, progress: Option<Progress>) -> Result<Assessment>
         let mut flags = Vec::new();
         let mut axes = BTreeMap::new();
         let mut advisories = Vec::new();
+        let mut quality_axes = BTreeMap::new();
         for (j, a) in op.axes.iter().enumerate() {
             let Some(a) = a else { continue };
             let name = Axis::ALL[j].name().to_string();
@@ -309,7 +315,19 @@ pub fn run(f: &AssessmentFile, progress: Option<Progress>) -> Result<Assessment>
             let sampling = seg.and_then(|s| uncertainty::segment_stats(&s.mean_square));
             let sampling_vdv = seg.and_then(|s| uncertainty::segment_stats(&s.dose4));
             if let Some(r) = r {
-                advisories.extend(r.advisories.iter().map(|m| format!("{name}: {m}")));
+                // data-quality findings are flags; the ISO 2631-1 advisories
+                // (which also set the impulsive criterion) stay advisories
+                for m in &r.advisories {
+                    let text = format!("{name}: {m}");
+                    if m.is_quality() {
+                        flags.push(text);
+                    } else {
+                        advisories.push(text);
+                    }
+                }
+                if let Some(q) = &r.quality {
+                    quality_axes.insert(name.clone(), q.clone());
+                }
                 if r.weighting_max_deviation_db > 0.5 {
                     flags.push(format!(
                         "{name}: the digital {} deviates up to {:.2} dB from ISO 2631-1 Annex A at this sample rate",
@@ -393,6 +411,7 @@ pub fn run(f: &AssessmentFile, progress: Option<Progress>) -> Result<Assessment>
                     required_s,
                     met,
                 },
+                axes: quality_axes,
             },
             advisories,
             analysis,

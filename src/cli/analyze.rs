@@ -185,6 +185,7 @@ pub fn parse_axis_map(s: &str, flag: &str) -> anyhow::Result<Vec<(usize, String)
   wbv analyze field.csv --units g --exposure-time 4h --report field-report/   (HTML + PDF)
   wbv analyze quad-bike.csv --shocks --sex female --start-age 25 --years 30 --days-per-year 200
   wbv analyze ferry.csv --msdv --exposure-time 2h
+  wbv analyze logger.csv --spike-threshold 8 --flat-run 0.5s --format json   (axes.<ax>.quality)
   wbv analyze seat.csv --comfort --comfort-with seat-back=back.csv --comfort-with feet=floor.csv")]
 pub struct Args {
     /// Text logs (or directories of them, or `-` for stdin): optional header row, optional time column, axis columns.
@@ -202,6 +203,8 @@ pub struct Args {
     pub spectrum: bool,
     #[command(flatten)]
     pub shocks: ShockArgs,
+    #[command(flatten)]
+    pub quality: QualityArgs,
     /// Motion sickness dose value MSDV_z with Wf (ISO 2631-1 Annex D) and the
     /// percentage who may vomit (K_m = 1/3), for the exposure time.
     #[arg(long)]
@@ -225,6 +228,47 @@ pub struct Args {
     /// Also write the assessment report of this log (HTML, PDF, JSON, CSV; as `wbv assess`) into DIR.
     #[arg(long, value_name = "DIR")]
     pub report: Option<PathBuf>,
+}
+
+/// Data-quality checks (axes.<ax>.quality, advisories in the table).
+#[derive(Debug, Clone, clap::Args)]
+pub struct QualityArgs {
+    /// Isolated spike: 1-2 samples more than SD robust standard deviations
+    /// (1.4826 x median |sample difference|) from both neighbours.
+    #[arg(long, value_name = "SD", default_value_t = 10.0)]
+    pub spike_threshold: f64,
+    /// Shortest clipped run (samples at the record's extreme value).
+    #[arg(long, value_name = "SAMPLES", default_value_t = 3)]
+    pub clip_run: u64,
+    /// Shortest flat run (identical samples) with its unit: 1s, 2.5s, 0:01.
+    #[arg(long, value_name = "DURATION", default_value = "1s")]
+    pub flat_run: String,
+    /// Shortest dropout (samples of exactly 0).
+    #[arg(long, value_name = "SAMPLES", default_value_t = 3)]
+    pub dropout_run: u64,
+    /// Skip the data-quality checks.
+    #[arg(long)]
+    pub no_quality: bool,
+}
+
+impl QualityArgs {
+    /// Library options (None with --no-quality).
+    pub fn options(&self) -> anyhow::Result<Option<wbv::signal::quality::QualityOptions>> {
+        if self.no_quality {
+            return Ok(None);
+        }
+        let flat_min_s = wbv::exposure::parse_duration(&self.flat_run)
+            .with_context(|| format!("in --flat-run `{}`", self.flat_run))?;
+        let q = wbv::signal::quality::QualityOptions {
+            spike_threshold_sd: self.spike_threshold,
+            clip_min_samples: self.clip_run,
+            flat_min_s,
+            dropout_min_samples: self.dropout_run,
+            ..Default::default()
+        };
+        q.validate().map_err(cli_error)?;
+        Ok(Some(q))
+    }
 }
 
 /// ISO 2631-5:2018 flags (`--shocks` and its Annex C scenario).
@@ -295,6 +339,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     opts.spectrum = args.spectrum;
     opts.shocks = args.shocks.annex_c();
     opts.msdv = args.msdv;
+    opts.quality = args.quality.options()?;
     opts.comfort = args.comfort;
     if let Some(p) = args.comfort {
         comfort_weightings(&mut opts, p, args.eval.weighting.is_some())?;

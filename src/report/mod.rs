@@ -174,5 +174,6 @@ pub fn analysis_table(a: &Analysis) -> String {
 pub fn analysis_csv(a: &Analysis) -> crate::Result<String> {
     let mut cols = schema::axis_metrics();
     cols.extend(shocks::axis_columns(a));
+    cols.extend(schema::axis_quality());
     csv::csv(&cols, &schema::axis_rows(a))
 }

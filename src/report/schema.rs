@@ -461,3 +461,35 @@ pub fn transmissibility_points<'a>() -> Vec<Column<(&'a Curve, &'a Point)>> {
         }),
     ]
 }
+
+/// Data-quality columns of the axis rows ([`crate::signal::quality`]),
+/// appended to [`axis_metrics`] in the CSV of `wbv analyze`: the peak's
+/// time and line and the counts of each finding (empty on the daily row,
+/// and when the checks were not run).
+pub fn axis_quality<'a>() -> Vec<Column<AxisRow<'a>>> {
+    fn q<'r>(r: &AxisRow<'r>) -> Option<&'r crate::signal::quality::AxisQuality> {
+        r.result.and_then(|x| x.quality.as_ref())
+    }
+    fn count(r: &AxisRow<'_>, f: fn(&crate::signal::quality::AxisQuality) -> u64) -> Cell {
+        q(r).map_or(Cell::Missing("-"), |q| Cell::Int(f(q)))
+    }
+    vec![
+        Column::new("peak_time_s", "peak t", "s", |r| {
+            Cell::opt(q(r).and_then(|q| q.peak_time_s), 3)
+        }),
+        Column::new("peak_line", "peak line", "", |r| {
+            q(r).and_then(|q| q.peak_line)
+                .map_or(Cell::Missing("-"), Cell::Int)
+        }),
+        Column::new("spike_count", "spikes", "", |r| count(r, |q| q.spike_count)),
+        Column::new("clipped_run_count", "clipped", "", |r| {
+            count(r, |q| q.clipped_run_count)
+        }),
+        Column::new("flat_run_count", "flat", "", |r| {
+            count(r, |q| q.flat_run_count)
+        }),
+        Column::new("dropout_count", "dropouts", "", |r| {
+            count(r, |q| q.dropout_count)
+        }),
+    ]
+}

@@ -966,6 +966,8 @@ impl Source for CsvSource {
                                 break;
                             }
                             let w = ((g - tp) / (t - tp)).clamp(0.0, 1.0);
+                            let lp = self.prev.map_or(line, |p| p.0);
+                            block.lines.push(if w < 0.5 { lp } else { line });
                             for a in 0..3 {
                                 if block.present[a] {
                                     block.channels[a].push(vp[a] + w * (v[a] - vp[a]));
@@ -996,6 +998,7 @@ impl Source for CsvSource {
                 }
                 _ => {}
             }
+            block.lines.push(line);
             for a in 0..3 {
                 if block.present[a] {
                     block.channels[a].push(v[a]);

@@ -11,6 +11,7 @@ pub mod layout;
 pub mod lines;
 mod notes;
 pub mod plausible;
+pub mod quality;
 pub mod time;
 
 pub use self::csv::{
@@ -111,6 +112,9 @@ pub struct Block {
     pub present: [bool; 3],
     /// Index of the first sample of this block within the record.
     pub start: u64,
+    /// Input-file line of each sample (empty for sources without lines;
+    /// for a resampled log, the line of the nearer raw row).
+    pub lines: Vec<u64>,
 }
 
 impl Block {
@@ -120,6 +124,7 @@ impl Block {
             channels: Default::default(),
             present,
             start: 0,
+            lines: Vec::new(),
         }
     }
 
@@ -141,6 +146,7 @@ impl Block {
         for c in &mut self.channels {
             c.clear();
         }
+        self.lines.clear();
     }
 
     /// Samples of one axis, `None` if the axis is absent.
