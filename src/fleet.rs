@@ -7,7 +7,13 @@
 //!
 //! The whole file is validated before any simulation starts: unknown keys,
 //! missing logs, unknown seats, presets or machines, non-positive hours, a
-//! day of more than 24 h.
+//! day of more than 24 h ([`Fleet::validate`]); then every measured log is
+//! opened (header, first rows, rate) and its rate checked against every
+//! weighting used ([`Fleet::validate_logs`]), each error naming machine and
+//! task.
+
+pub mod log;
+pub use self::log::{LogSpec, LogTable};
 
 use crate::analysis::{AnalysisOptions, Axis};
 use crate::compare::{
@@ -17,7 +23,7 @@ use crate::error::{Error, Result};
 use crate::exposure::{self, CombinationRule, Daily, Limits, Status};
 use crate::metrics::iso2631_5::{combine_daily, Condition, ShockExposure, R_RULE_OUT};
 use crate::seat::{Preload, SeatModel};
-use crate::signal::{CsvOptions, CsvSource, Source};
+use crate::signal::{CsvSource, Source};
 use crate::terrain::lab::{lab_source, LabClass};
 use crate::terrain::vehicle::Vehicle;
 use crate::terrain::{cab_source, TerrainSpec};
@@ -73,10 +79,12 @@ pub struct TaskSpec {
     /// Lab class (AG1-3, EM1-9).
     #[serde(default)]
     pub profile: Option<String>,
-    /// Measured cab-floor log (relative to the fleet file), read like `wbv analyze`.
+    /// Measured cab-floor log (relative to the fleet file), read like `wbv
+    /// analyze`: a path, or a table with the reader options ([`LogTable`]).
     #[serde(default)]
-    pub log: Option<PathBuf>,
-    /// Sample rate of the log if it has no time column.
+    pub log: Option<LogSpec>,
+    /// Sample rate of a log given as a plain path without a time column
+    /// (the older spelling of `log = { path = ..., rate_hz = ... }`).
     #[serde(default)]
     pub log_rate_hz: Option<f64>,
     /// Precomputed result of this task (`wbv fleet --task N` JSON, relative
@@ -268,7 +276,7 @@ impl Fleet {
                         ));
                     }
                 } else if let Some(l) = &t.log {
-                    let p = self.resolve(l);
+                    let p = self.resolve(l.path());
                     if !p.is_file() {
                         return Err(cfg(
                             src,
@@ -276,6 +284,16 @@ impl Fleet {
                             format!("log file {} not found", p.display()),
                         ));
                     }
+                }
+                if let Some(l) = &t.log {
+                    l.csv_options(t.log_rate_hz)
+                        .map_err(|m| cfg(src, format!("{at}.log"), m))?;
+                } else if t.log_rate_hz.is_some() {
+                    return Err(cfg(
+                        src,
+                        format!("{at}.log_rate_hz"),
+                        "only meaningful with log",
+                    ));
                 }
                 if t.speed_kmh.is_some() && t.terrain.is_none() {
                     return Err(cfg(
@@ -317,6 +335,99 @@ impl Fleet {
             }
             validate_masses(&[o.mass_kg])
                 .map_err(|e| cfg(src, format!("{at}.mass_kg"), e.to_string()))?;
+        }
+        Ok(())
+    }
+}
+
+impl Fleet {
+    /// Open every measured log that will be simulated (header, first rows,
+    /// rate) and check its rate against every weighting of `analysis` (IIR;
+    /// the FFT path runs at any rate), before any simulation.
+    ///
+    /// # Errors
+    /// [`Error::Config`] naming the file, machine, task and `log` key, with
+    /// the reader's error and its fixes as keys of the log table.
+    pub fn validate_logs(&self, analysis: &AnalysisOptions) -> Result<()> {
+        for (mi, m) in self.machines.iter().enumerate() {
+            if machine_masses(self, m).is_empty() {
+                continue;
+            }
+            for (ti, t) in m.tasks.iter().enumerate() {
+                if t.log.is_some() && t.result.is_none() {
+                    let src = self.open_log(mi, ti)?;
+                    self.check_rate(mi, ti, &src, analysis)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The `log` key of task `ti` of machine `mi` (for messages).
+    fn task_key(&self, mi: usize, ti: usize) -> String {
+        let (m, t) = (&self.machines[mi], &self.machines[mi].tasks[ti]);
+        format!("machines[{mi}] `{}`.tasks[{ti}] `{}`", m.name, t.name)
+    }
+
+    /// An error of task `ti` of machine `mi` at `key`, fixes as TOML keys.
+    fn task_error(&self, mi: usize, ti: usize, key: &str, e: &Error) -> Error {
+        let (m, t) = (&self.machines[mi], &self.machines[mi].tasks[ti]);
+        cfg(
+            &self.source_name,
+            format!("{}{key}", self.task_key(mi, ti)),
+            format!(
+                "machine `{}`, task `{}`: {}",
+                m.name,
+                t.name,
+                e.render(&log::toml_fix)
+            ),
+        )
+    }
+
+    /// Open the log of task `ti` of machine `mi` with its table's options.
+    fn open_log(&self, mi: usize, ti: usize) -> Result<CsvSource> {
+        let t = &self.machines[mi].tasks[ti];
+        let Some(l) = &t.log else {
+            return Err(Error::input(format!("{}: no log", self.task_key(mi, ti))));
+        };
+        let opts = l.csv_options(t.log_rate_hz).map_err(|m| {
+            cfg(
+                &self.source_name,
+                format!("{}.log", self.task_key(mi, ti)),
+                m,
+            )
+        })?;
+        CsvSource::open(&self.resolve(l.path()), &opts)
+            .map_err(|e| self.task_error(mi, ti, ".log", &e))
+    }
+
+    /// Every weighting of the floor axes present and of the seat top (z)
+    /// can be realised at the log's rate.
+    fn check_rate(
+        &self,
+        mi: usize,
+        ti: usize,
+        src: &CsvSource,
+        analysis: &AnalysisOptions,
+    ) -> Result<()> {
+        if analysis.method != crate::analysis::Method::Iir {
+            return Ok(());
+        }
+        let fs = src.sample_rate();
+        let present = src.axes();
+        for (i, &w) in analysis.weightings.iter().enumerate() {
+            if present[i] || i == Axis::Z.index() {
+                crate::weighting::SosPlan::design(w, fs).map_err(|e| {
+                    let e = Error::Input {
+                        path: Some(src.path().to_path_buf()),
+                        message: format!(
+                            "{e} (the {} axis and the seat top are weighted by IIR filters; the frequency-domain method runs at any rate)",
+                            Axis::ALL[i]
+                        ),
+                    };
+                    self.task_error(mi, ti, ".log", &e)
+                })?;
+            }
         }
         Ok(())
     }
@@ -473,12 +584,8 @@ pub struct FleetResult {
     pub ranking_rule: String,
 }
 
-fn task_source(
-    f: &Fleet,
-    m: &MachineSpec,
-    t: &TaskSpec,
-    seed: u64,
-) -> Result<Box<dyn Source + Send>> {
+fn task_source(f: &Fleet, mi: usize, ti: usize, seed: u64) -> Result<Box<dyn Source + Send>> {
+    let (m, t) = (&f.machines[mi], &f.machines[mi].tasks[ti]);
     let s = &f.settings;
     let vehicle = m.vehicle.as_ref().map(|p| f.resolve(p));
     let synthetic = match (&t.terrain, &t.profile) {
@@ -493,18 +600,13 @@ fn task_source(
     if let Some(floor) = synthetic {
         return floor.source(s.simulate_s, s.rate_hz, seed);
     }
-    let Some(log) = t.log.as_ref() else {
+    if t.log.is_none() {
         return Err(Error::input(format!(
             "machine `{}`, task `{}`: no terrain, profile or log to simulate (its `result` is read by the fleet reduce)",
             m.name, t.name
         )));
-    };
-    let p = f.resolve(log);
-    let opts = CsvOptions {
-        rate: t.log_rate_hz,
-        ..Default::default()
-    };
-    Ok(Box::new(CsvSource::open(&p, &opts)?))
+    }
+    Ok(Box::new(f.open_log(mi, ti)?))
 }
 
 /// Run the fleet. `on_task` is called before each task (machine, task) and
@@ -522,6 +624,7 @@ pub fn run_fleet(
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Result<FleetResult> {
     f.validate()?;
+    f.validate_logs(analysis)?;
     let seats = f.seat_models()?;
     let mut machines = Vec::new();
     for (mi, m) in f.machines.iter().enumerate() {
@@ -602,7 +705,7 @@ pub(crate) fn run_task(
 ) -> Result<Comparison> {
     let (m, t) = (&f.machines[mi], &f.machines[mi].tasks[ti]);
     {
-        let mut src = task_source(f, m, t, f.settings.seed + 100 * mi as u64 + ti as u64)?;
+        let mut src = task_source(f, mi, ti, f.settings.seed + 100 * mi as u64 + ti as u64)?;
         let opts = CompareOptions {
             seats: seats.to_vec(),
             masses: masses.to_vec(),
@@ -619,7 +722,8 @@ pub(crate) fn run_task(
                 path,
                 message: format!("machine `{}`, task `{}`: {message}", m.name, t.name),
             },
-            other => other,
+            // a reader error part-way through a log, a rate, a simulation
+            other => f.task_error(mi, ti, "", &other),
         })
     }
 }

@@ -59,7 +59,7 @@ pub fn plan(f: &Fleet) -> Vec<PlannedTask> {
         for (ti, t) in m.tasks.iter().enumerate() {
             let input = match (&t.result, &t.log, &t.terrain, &t.profile) {
                 (Some(r), ..) => format!("result {}", r.display()),
-                (None, Some(l), ..) => format!("log {}", l.display()),
+                (None, Some(l), ..) => format!("log {}", l.path().display()),
                 (None, None, Some(name), _) => format!("terrain {name}"),
                 (None, None, None, Some(c)) => format!("profile {c}"),
                 _ => String::new(),
@@ -388,6 +388,7 @@ pub fn run_with_stored(
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Result<(FleetResult, Value)> {
     f.validate()?;
+    f.validate_logs(analysis)?;
     let jobs = plan(f);
     let mut outcomes = Vec::with_capacity(jobs.len());
     let mut files = Vec::with_capacity(jobs.len());

@@ -40,6 +40,7 @@ use wbv::analysis::{analyze_source, AnalysisOptions};
 use wbv::fleet::Fleet;
 use wbv::seat::{Preload, SeatModel};
 use wbv::signal::lines::MAX_LINE_BYTES;
+use wbv::signal::quality::{AxisQuality, QualityDetector, QualityOptions};
 use wbv::signal::{Block, ColumnSpec, CsvOptions, CsvSource, Source, Units};
 use wbv::sim::SeatSim;
 use wbv::terrain::{TerrainSpec, Vehicle};
@@ -432,6 +433,17 @@ const TOML_TOKENS: &[&str] = &[
     "\nkind = \"linear\"\n",
     "\nform = \"cubic\"\n",
     "\nenabled = false\n",
+    "\nlog = { path = \"logs/loader-cab.txt\", rate_hz = 200, units = \"g\" }\n",
+    "\nlog = { path = \"logs/loader-cab.txt\" }\n",
+    "\nlog_rate_hz = 50\n",
+    ", rate_hz = 100",
+    ", units = \"mm/s2\"",
+    ", z = \"none\"",
+    ", x = 7",
+    ", delimiter = \"tab\"",
+    ", resample = true",
+    ", no_time = true",
+    ", time = \"ax\"",
     "\ncolour = \"red\"\n",
     "\u{feff}",
     "\r\n",
@@ -791,6 +803,14 @@ fn run_csv(bytes: Vec<u8>, opts: CsvOptions, chunks: Option<Vec<usize>>) -> Resu
             if !(a.exposure.a8.is_finite() && a.exposure.vdv.is_finite()) {
                 return Err("non-finite exposure in a successful analysis".into());
             }
+            for (axis, r) in &a.axes {
+                let q = r
+                    .quality
+                    .as_ref()
+                    .ok_or_else(|| format!("{axis}: no quality block"))?;
+                check_quality(q, Some(lines), m_duration(r))
+                    .map_err(|v| format!("{axis}.quality: {v}"))?;
+            }
             Ok("analysed".into())
         }
         Err(e) => {
@@ -798,6 +818,74 @@ fn run_csv(bytes: Vec<u8>, opts: CsvOptions, chunks: Option<Vec<usize>>) -> Resu
             Ok(format!("analysis:{}", kind(&e)))
         }
     }
+}
+
+fn m_duration(r: &wbv::analysis::AxisResult) -> f64 {
+    r.metrics.duration_s
+}
+
+/// Invariants of a data-quality block: complete counts at least the listed
+/// entries, at most `listed` entries each, in time order, times within the
+/// record and lines within the input (when given).
+fn check_quality(q: &AxisQuality, lines: Option<u64>, duration_s: f64) -> Result<(), String> {
+    let cap = q.settings.listed;
+    let line_ok = |l: Option<u64>| match (l, lines) {
+        (Some(l), Some(n)) => l >= 1 && l <= n.max(1),
+        (None, None) => true,
+        _ => false,
+    };
+    let time_ok = |t: f64| t.is_finite() && t >= 0.0 && t < duration_s + 1e-9;
+    /// (time, line, samples) of a listed entry.
+    type Entry = (f64, Option<u64>, u64);
+    let mut entries: Vec<(&str, u64, Vec<Entry>)> = vec![(
+        "spikes",
+        q.spike_count,
+        q.spikes
+            .iter()
+            .map(|s| (s.time_s, s.line, s.samples))
+            .collect(),
+    )];
+    for (name, count, runs) in [
+        ("clipped_runs", q.clipped_run_count, &q.clipped_runs),
+        ("flat_runs", q.flat_run_count, &q.flat_runs),
+        ("dropouts", q.dropout_count, &q.dropouts),
+    ] {
+        entries.push((
+            name,
+            count,
+            runs.iter().map(|r| (r.time_s, r.line, r.samples)).collect(),
+        ));
+    }
+    for (name, count, list) in entries {
+        if (list.len() as u64) > count || list.len() > cap {
+            return Err(format!(
+                "{name}: {} listed, count {count}, cap {cap}",
+                list.len()
+            ));
+        }
+        if count > 0 && list.is_empty() && cap > 0 {
+            return Err(format!("{name}: count {count} but none listed"));
+        }
+        for w in list.windows(2) {
+            if w[1].0 < w[0].0 {
+                return Err(format!("{name}: not in time order"));
+            }
+        }
+        for (t, l, n) in list {
+            if !time_ok(t) || !line_ok(l) || n == 0 {
+                return Err(format!("{name}: entry at {t} s, line {l:?}, {n} samples"));
+            }
+        }
+        if name == "spikes" && q.spikes.iter().any(|s| s.samples > 2) {
+            return Err("a spike of more than 2 samples".into());
+        }
+    }
+    if let Some(t) = q.peak_time_s {
+        if !time_ok(t) || !line_ok(q.peak_line) {
+            return Err(format!("peak at {t} s, line {:?}", q.peak_line));
+        }
+    }
+    Ok(())
 }
 
 fn csv_case(bytes: Vec<u8>, opts: CsvOptions, tally: &Tally) -> Result<(), TestCaseError> {
@@ -1110,7 +1198,21 @@ fn run_toml(target: TomlTarget, text: String) -> Result<String, String> {
                 Ok(f) => {
                     f.validate()
                         .map_err(|e| format!("re-validation failed: {e}"))?;
-                    Ok("ok".into())
+                    // the logs (plain paths and log tables): opened, rate checked
+                    match f.validate_logs(&AnalysisOptions::default()) {
+                        Ok(()) => Ok("ok".into()),
+                        Err(e) => {
+                            let s = e.to_string();
+                            if e.fixes().iter().count() > 0 || s.contains(" --") {
+                                return Err(format!("log error with CLI flags: {s}"));
+                            }
+                            let named = matches!(&e, Error::Config { field, .. } if field.contains("machines["));
+                            if !named {
+                                return Err(format!("log error naming no machine/task: {e:?}"));
+                            }
+                            err(e).map(|k| format!("logs-{k}"))
+                        }
+                    }
                 }
             }
         }
@@ -1205,6 +1307,91 @@ fn fuzz_fleet_toml() {
             .unwrap(),
     ];
     fuzz_toml(TomlTarget::Fleet, seeds, 13, 4000);
+}
+
+// ------------------------------------------------------- quality detector
+
+/// The data-quality detector on arbitrary values (including NaN, inf,
+/// repeated and zero runs) in arbitrary block splits: no panic, the same
+/// result whatever the split, and the invariants of [`check_quality`].
+#[test]
+fn fuzz_quality_detector() {
+    let value = prop_oneof![
+        4 => -20.0f64..20.0,
+        1 => prop::sample::select(&[0.0, 9.81, 14.0, -14.0, 1e300, -1e300, 1e-300, f64::NAN, f64::INFINITY][..]),
+    ];
+    // runs of a repeated value make clips, flats and dropouts likely
+    let run = (value, 1usize..400);
+    let strategy = (
+        prop::collection::vec(run, 0..40),
+        prop::collection::vec(1usize..5000, 1..6),
+        prop::bool::ANY,
+        prop_oneof![Just(50.0), Just(200.0), Just(1000.0)],
+        (0.5f64..20.0, 2u64..6, 0.01f64..2.0, 1u64..6, 0usize..25),
+    );
+    let tally = Tally::default();
+    let mut r = runner(20, cases(1500));
+    let res = r.run(
+        &strategy,
+        |(runs, chunks, with_lines, fs, (sd, clip, flat, drop, listed))| {
+            let x: Vec<f64> = runs
+                .iter()
+                .flat_map(|&(v, n)| std::iter::repeat_n(v, n))
+                .collect();
+            let opts = QualityOptions {
+                spike_threshold_sd: sd,
+                clip_min_samples: clip,
+                flat_min_s: flat,
+                dropout_min_samples: drop,
+                listed,
+            };
+            let out = bounded(move || {
+                let lines: Vec<u64> = if with_lines {
+                    (0..x.len() as u64).map(|i| 3 * i + 2).collect()
+                } else {
+                    Vec::new()
+                };
+                let whole = {
+                    let mut d = QualityDetector::new(fs, opts);
+                    d.push(&x, &lines);
+                    d.finish()
+                };
+                let mut d = QualityDetector::new(fs, opts);
+                let (mut at, mut k) = (0, 0);
+                while at < x.len() {
+                    let n = chunks[k % chunks.len()].min(x.len() - at);
+                    let l = if with_lines {
+                        &lines[at..at + n]
+                    } else {
+                        &lines[..0]
+                    };
+                    d.push(&x[at..at + n], l);
+                    at += n;
+                    k += 1;
+                }
+                let parts = d.finish();
+                (
+                    whole,
+                    parts,
+                    x.len(),
+                    with_lines.then(|| 3 * x.len() as u64 + 2),
+                )
+            })?;
+            let (whole, parts, n, lines) = out;
+            prop_assert_eq!(format!("{whole:?}"), format!("{parts:?}"));
+            check_quality(&whole, lines, n as f64 / fs).map_err(TestCaseError::fail)?;
+            tally.add(if whole.is_clean() {
+                "clean"
+            } else {
+                "findings"
+            });
+            Ok(())
+        },
+    );
+    tally.report("quality detector (whole vs split)");
+    if let Err(e) = res {
+        panic!("{e}");
+    }
 }
 
 // ------------------------------------------------------------ daily JSON

@@ -270,3 +270,192 @@ fn several_files_one_result_each_in_order() {
         .unwrap()
         .ends_with("logger_datetime.csv"));
 }
+
+// ------------------------------------------------- fleet log tables (item 10)
+
+/// A whitespace-separated 20 s, 500 Hz log in g whose vertical column has an
+/// unrecognised name and the opposite sign: `time ax ay acc_vert`.
+fn fleet_log(path: &std::path::Path) {
+    let mut s = String::from("time ax ay acc_vert\n");
+    for i in 0..10_000 {
+        let t = i as f64 / 500.0;
+        let w = |f: f64| (2.0 * std::f64::consts::PI * f * t).sin();
+        s.push_str(&format!(
+            "{t:.3}  {:.6}  {:.6}  {:.6}\n",
+            0.03 * w(2.0),
+            0.02 * w(3.0),
+            -(1.0 + 0.08 * w(4.0) + 0.02 * w(11.0))
+        ));
+    }
+    std::fs::write(path, s).unwrap();
+}
+
+fn fleet_file(dir: &std::path::Path, tasks: &str) -> std::path::PathBuf {
+    let text = format!(
+        "[settings]\nseats = [\"stock-foam\", \"qzs\"]\nsimulate_s = 20\n\n[[machines]]\nname = \"m1\"\n  [[machines.tasks]]\n  name = \"road\"\n  terrain = \"C\"\n  hours = 2\n\n[[machines]]\nname = \"m2\"\n{tasks}\n[[operators]]\nname = \"o\"\nmass_kg = 80\n"
+    );
+    let p = dir.join("fleet.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn fleet_log_table_reads_like_analyze_with_the_same_flags() {
+    let d = tempfile::tempdir().unwrap();
+    let log = d.path().join("cab.txt");
+    fleet_log(&log);
+    let f = fleet_file(
+        d.path(),
+        "  [[machines.tasks]]\n  name = \"measured\"\n  log = { path = \"cab.txt\", units = \"g\", z = \"-acc_vert\", delimiter = \"whitespace\" }\n  hours = 3\n",
+    );
+    let v = json(&["fleet", f.to_str().unwrap(), "--format", "json"]);
+    let floor = &v["machines"][1]["tasks"][0]["comparison"]["floor"];
+    let a = json(&[
+        "analyze",
+        log.to_str().unwrap(),
+        "--units",
+        "g",
+        "--z",
+        "-acc_vert",
+        "--delimiter",
+        "whitespace",
+        "--format",
+        "json",
+    ]);
+    for ax in ["x", "y", "z"] {
+        for k in ["aw", "vdv", "mtvv", "mean", "peak"] {
+            let (x, y) = (
+                floor["axes"][ax][k].as_f64().unwrap(),
+                a["axes"][ax][k].as_f64().unwrap(),
+            );
+            assert!(
+                (x - y).abs() <= 1e-12 * y.abs().max(1e-12),
+                "{ax} {k}: fleet {x} vs analyze {y}"
+            );
+        }
+    }
+    // flipped and in g: +1 g on z, in m/s^2
+    assert!((a["axes"]["z"]["mean"].as_f64().unwrap() - 9.80665).abs() < 1e-3);
+    assert_eq!(a["input"]["columns"]["z"]["sign"], -1);
+    // without the table's units the same log is refused, naming the TOML key
+    let f = fleet_file(
+        d.path(),
+        "  [[machines.tasks]]\n  name = \"measured\"\n  log = { path = \"cab.txt\", z = \"-acc_vert\" }\n  hours = 3\n",
+    );
+    let out = wbv(&["fleet", f.to_str().unwrap()]);
+    expect_error(
+        &out,
+        &[
+            "machines[1] `m2`.tasks[0] `measured`.log",
+            "machine `m2`, task `measured`",
+            "units = \"g\"",
+        ],
+    );
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("--units"));
+}
+
+#[test]
+fn fleet_bad_log_in_the_last_task_fails_before_any_simulation() {
+    let d = tempfile::tempdir().unwrap();
+    // the first machine's log fails only while it is streamed (line 5002):
+    // were tasks simulated in order, that would be the error reported
+    let mut late = String::from("time,z\n");
+    for i in 0..8000 {
+        let z = if i == 5000 {
+            "abc".to_string()
+        } else {
+            format!("{:.5}", 9.81 + 0.5 * ((i as f64) * 0.05).sin())
+        };
+        late.push_str(&format!("{:.3},{z}\n", i as f64 / 500.0));
+    }
+    std::fs::write(d.path().join("late.csv"), late).unwrap();
+    // the last task: no time column and no rate
+    let mut norate = String::from("z\n");
+    for i in 0..2000 {
+        norate.push_str(&format!("{:.5}\n", 9.81 + 0.1 * ((i as f64) * 0.1).sin()));
+    }
+    std::fs::write(d.path().join("norate.txt"), norate).unwrap();
+    let text = "[settings]\nseats = [\"stock-foam\"]\n\n[[machines]]\nname = \"first\"\n  [[machines.tasks]]\n  name = \"early\"\n  log = \"late.csv\"\n  hours = 2\n\n[[machines]]\nname = \"second\"\n  [[machines.tasks]]\n  name = \"a\"\n  terrain = \"C\"\n  hours = 1\n  [[machines.tasks]]\n  name = \"last\"\n  log = { path = \"norate.txt\" }\n  hours = 1\n\n[[operators]]\nname = \"o\"\nmass_kg = 80\n";
+    let f = d.path().join("fleet.toml");
+    std::fs::write(&f, text).unwrap();
+    let report = d.path().join("report");
+    let out = wbv(&[
+        "fleet",
+        f.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    expect_error(
+        &out,
+        &[
+            "fleet.toml",
+            "machines[1] `second`.tasks[1] `last`.log",
+            "machine `second`, task `last`",
+            "rate_hz",
+        ],
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("--rate"), "{err}");
+    assert!(!err.contains("abc"), "the first task was simulated: {err}");
+    assert!(!report.exists(), "no result files");
+    // with the rate in the table, the first machine's streaming error is
+    // reported in turn, naming its machine and task
+    std::fs::write(
+        &f,
+        text.replace(
+            "{ path = \"norate.txt\" }",
+            "{ path = \"norate.txt\", rate_hz = 500 }",
+        ),
+    )
+    .unwrap();
+    expect_error(
+        &wbv(&["fleet", f.to_str().unwrap()]),
+        &["machine `first`, task `early`", "late.csv:5002", "abc"],
+    );
+}
+
+#[test]
+fn fleet_log_rate_is_checked_against_every_weighting() {
+    let d = tempfile::tempdir().unwrap();
+    // 100 Hz: too low for the IIR Wk (fs > 178 Hz)
+    let mut s = String::from("time,x,y,z\n");
+    for i in 0..3000 {
+        let t = i as f64 / 100.0;
+        s.push_str(&format!(
+            "{t:.2},0.01,0.02,{:.5}\n",
+            9.81 + 0.3 * (2.0 * std::f64::consts::PI * 3.0 * t).sin()
+        ));
+    }
+    std::fs::write(d.path().join("slow.csv"), s).unwrap();
+    let f = fleet_file(
+        d.path(),
+        "  [[machines.tasks]]\n  name = \"slow\"\n  log = { path = \"slow.csv\" }\n  hours = 1\n",
+    );
+    expect_error(
+        &wbv(&["fleet", f.to_str().unwrap()]),
+        &[
+            "machines[1] `m2`.tasks[0] `slow`.log",
+            "sample rate 100",
+            "too low for Wd",
+            "frequency-domain",
+        ],
+    );
+    // a bad key of the table: file, line and the valid keys
+    let f = fleet_file(
+        d.path(),
+        "  [[machines.tasks]]\n  name = \"slow\"\n  log = { path = \"slow.csv\", rate = 100 }\n  hours = 1\n",
+    );
+    expect_error(
+        &wbv(&["fleet", f.to_str().unwrap()]),
+        &["fleet.toml:", "unknown field `rate`", "rate_hz"],
+    );
+    // log_rate_hz with a table is ambiguous
+    let f = fleet_file(
+        d.path(),
+        "  [[machines.tasks]]\n  name = \"slow\"\n  log = { path = \"slow.csv\" }\n  log_rate_hz = 100\n  hours = 1\n",
+    );
+    expect_error(
+        &wbv(&["fleet", f.to_str().unwrap()]),
+        &["tasks[0] `slow`.log", "log_rate_hz", "rate_hz"],
+    );
+}

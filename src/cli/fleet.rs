@@ -10,7 +10,12 @@ use wbv::fleet::{run_fleet, Fleet, FleetResult};
 #[command(
     after_help = "The fleet file lists [settings] (seats, preload, rate_hz, simulate_s, seed),
 [[machines]] with [[machines.tasks]] (name, hours, and one of terrain/profile/log) and
-[[operators]] (name, mass_kg, machine). See examples/fleet.toml.
+[[operators]] (name, mass_kg, machine). See examples/fleet.toml. A log is a path or a
+table with the reader options of `wbv analyze`:
+  log = { path = \"cab.txt\", rate_hz = 500, units = \"g\", z = \"-acc_z\", delimiter = \"whitespace\" }
+(keys path, rate_hz, units, x, y, z, time, time_units, no_time, resample, delimiter,
+no_unit_check, max_accel_m_s2). Every log is opened and its rate checked before any
+task is simulated.
 
 Examples:
   wbv fleet examples/fleet.toml

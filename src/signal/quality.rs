@@ -19,7 +19,8 @@
 //! - **Spike**: a run of 1 or 2 samples that lies, on the same side, more
 //!   than `spike_threshold_sd` robust standard deviations from *both* the
 //!   sample before and the sample after it. The robust standard deviation
-//!   is σ = 1.4826 · median |Δa| over the segment (the median absolute
+//!   is σ = 1.4826 · median |Δa| over the segment (every
+//!   [`SCALE_STRIDE`]-th difference; the median absolute
 //!   sample-to-sample difference, MAD-based, so a spike cannot inflate it;
 //!   1.4826 makes it consistent with the standard deviation for Gaussian
 //!   data, Hampel 1974). When more than half the differences are exactly 0
@@ -45,6 +46,11 @@ use serde::{Deserialize, Serialize};
 /// (8.2 s at 500 Hz): long enough for a stable median, short enough to
 /// follow a change of road or speed.
 pub const SEGMENT_LEN: usize = 4096;
+
+/// Every this-many-th difference enters the median of the spike scale
+/// (1024 per segment: the median's relative standard error is then about
+/// 4 %, i.e. a threshold of 10 ± 0.4 SD, at a quarter of the cost).
+pub const SCALE_STRIDE: usize = 4;
 
 /// A clipped value lies at least this many quantisation steps (the
 /// smallest non-zero difference of consecutive samples) from the mean.
@@ -124,11 +130,11 @@ impl QualityOptions {
                 "must be a positive number of seconds",
             );
         }
-        if self.dropout_min_samples < 1 {
+        if self.dropout_min_samples < 2 {
             return bad(
                 "shortest dropout",
                 self.dropout_min_samples.to_string(),
-                "must be at least 1 sample",
+                "must be at least 2 samples",
             );
         }
         Ok(())
@@ -239,11 +245,18 @@ struct Extreme {
     runs: Listed<Run>,
 }
 
-/// A sample's position: index in the record and input-file line.
-#[derive(Debug, Clone, Copy)]
+/// A sample's position: index in the record and input-file line (0 when
+/// the source has no lines).
+#[derive(Debug, Clone, Copy, Default)]
 struct At {
     index: u64,
-    line: Option<u64>,
+    line: u64,
+}
+
+impl At {
+    fn line(self) -> Option<u64> {
+        (self.line > 0).then_some(self.line)
+    }
 }
 
 /// Streaming detector of one axis. Push the raw samples (and, when known,
@@ -253,14 +266,22 @@ pub struct QualityDetector {
     fs: f64,
     opts: QualityOptions,
     flat_min_samples: u64,
+    /// Shortest run any list takes (shorter runs are not looked at).
+    min_run: u64,
     n: u64,
     /// Mean by a shifted sum (the first sample), for peak |a − mean|.
     shift: f64,
     sum: f64,
-    max: (f64, At),
-    min: (f64, At),
+    max: f64,
+    max_at: At,
+    min: f64,
+    min_at: At,
     /// Current run of identical samples: value, start, length.
-    run: Option<(f64, At, u64)>,
+    run_value: f64,
+    run_at: At,
+    run_len: u64,
+    /// The last sample pushed (a run may start there).
+    last_at: At,
     /// Smallest non-zero difference of consecutive samples (the
     /// quantisation step of quantised data).
     quantum: f64,
@@ -269,14 +290,17 @@ pub struct QualityDetector {
     flat: Listed<Run>,
     dropouts: Listed<Run>,
     spikes: Listed<Spike>,
-    /// Samples not yet tested for spikes, from index `buf0`.
-    buf: Vec<(f64, Option<u64>)>,
+    /// Samples not yet tested for spikes (and their lines, 0 = unknown),
+    /// from index `buf0`.
+    buf: Vec<f64>,
+    buf_lines: Vec<u64>,
     buf0: u64,
     /// Next index to test for a spike.
     next_test: u64,
     /// Robust scale of the last full segment (for a short tail).
     last_sigma: Option<f64>,
-    scratch: Vec<f64>,
+    /// |differences| as bits (non-negative floats order like their bits).
+    scratch: Vec<u64>,
 }
 
 impl QualityDetector {
@@ -288,24 +312,20 @@ impl QualityDetector {
             fs,
             opts,
             flat_min_samples,
+            min_run: flat_min_samples
+                .min(opts.clip_min_samples)
+                .min(opts.dropout_min_samples),
             n: 0,
             shift: 0.0,
             sum: 0.0,
-            max: (
-                f64::NEG_INFINITY,
-                At {
-                    index: 0,
-                    line: None,
-                },
-            ),
-            min: (
-                f64::INFINITY,
-                At {
-                    index: 0,
-                    line: None,
-                },
-            ),
-            run: None,
+            max: f64::NEG_INFINITY,
+            max_at: At::default(),
+            min: f64::INFINITY,
+            min_at: At::default(),
+            run_value: f64::NAN,
+            run_at: At::default(),
+            run_len: 0,
+            last_at: At::default(),
             quantum: f64::INFINITY,
             at_max: Extreme {
                 value: f64::NAN,
@@ -318,11 +338,12 @@ impl QualityDetector {
             flat: Listed::default(),
             dropouts: Listed::default(),
             spikes: Listed::default(),
-            buf: Vec::with_capacity(SEGMENT_LEN + 4),
+            buf: Vec::with_capacity(SEGMENT_LEN + 3),
+            buf_lines: Vec::with_capacity(SEGMENT_LEN + 3),
             buf0: 0,
             next_test: 1,
             last_sigma: None,
-            scratch: Vec::with_capacity(SEGMENT_LEN + 4),
+            scratch: Vec::with_capacity(SEGMENT_LEN + 3),
         }
     }
 
@@ -335,48 +356,104 @@ impl QualityDetector {
     /// input-file line, or is empty when the source has none.
     pub fn push(&mut self, raw: &[f64], lines: &[u64]) {
         let with_lines = lines.len() == raw.len();
-        for (k, &x) in raw.iter().enumerate() {
-            let at = At {
-                index: self.n,
-                line: with_lines.then(|| lines[k]),
+        let mut start = 0;
+        while start < raw.len() {
+            let room = SEGMENT_LEN + 3 - self.buf.len();
+            let end = (start + room).min(raw.len());
+            let xs = &raw[start..end];
+            let ls = if with_lines {
+                &lines[start..end]
+            } else {
+                &[][..]
             };
-            if self.n == 0 {
-                self.shift = x;
+            self.scan(xs, ls);
+            self.buf.extend_from_slice(xs);
+            if with_lines {
+                self.buf_lines.extend_from_slice(ls);
+            } else {
+                self.buf_lines.resize(self.buf.len(), 0);
             }
-            self.sum += x - self.shift;
-            if x > self.max.0 {
-                self.max = (x, at);
-            }
-            if x < self.min.0 {
-                self.min = (x, at);
-            }
-            match &mut self.run {
-                Some((v, _, len)) if *v == x => *len += 1,
-                Some((v, _, _)) => {
-                    self.quantum = self.quantum.min((x - *v).abs());
-                    self.close_run();
-                    self.run = Some((x, at, 1));
-                }
-                None => {
-                    self.run = Some((x, at, 1));
-                }
-            }
-            self.buf.push((x, at.line));
-            self.n += 1;
+            start = end;
             if self.buf.len() >= SEGMENT_LEN + 3 {
                 self.test_spikes(false);
             }
         }
     }
 
-    /// Classify the run that just ended.
-    fn close_run(&mut self) {
-        let Some((v, at, len)) = self.run.take() else {
-            return;
-        };
+    /// Mean, extremes and runs of identical samples over `xs`.
+    fn scan(&mut self, xs: &[f64], ls: &[u64]) {
+        let line = |k: usize| ls.get(k).copied().unwrap_or(0);
+        if self.n == 0 {
+            if let Some(&x) = xs.first() {
+                self.shift = x;
+            }
+        }
+        let (shift, min_run, n0) = (self.shift, self.min_run, self.n);
+        // the state lives in locals for the loop; fields are written only
+        // on a new extreme or at the end of a run worth classifying
+        let (mut sum, mut mx, mut mn, mut q) = (self.sum, self.max, self.min, self.quantum);
+        let (mut rv, mut rl) = (self.run_value, self.run_len);
+        for (k, &x) in xs.iter().enumerate() {
+            sum += x - shift;
+            if x > mx {
+                mx = x;
+                self.max_at = At {
+                    index: n0 + k as u64,
+                    line: line(k),
+                };
+            }
+            if x < mn {
+                mn = x;
+                self.min_at = At {
+                    index: n0 + k as u64,
+                    line: line(k),
+                };
+            }
+            if x == rv {
+                rl += 1;
+                if rl == 2 {
+                    // a run begins at the previous sample (classified runs
+                    // have at least 2 samples)
+                    self.run_at = if k > 0 {
+                        At {
+                            index: n0 + k as u64 - 1,
+                            line: line(k - 1),
+                        }
+                    } else {
+                        self.last_at
+                    };
+                }
+            } else {
+                let d = (x - rv).abs();
+                if d < q {
+                    q = d;
+                }
+                if rl >= min_run {
+                    (self.max, self.min) = (mx, mn);
+                    self.close_run(rv, rl);
+                }
+                rv = x;
+                rl = 1;
+            }
+        }
+        if let Some(k) = xs.len().checked_sub(1) {
+            self.last_at = At {
+                index: n0 + k as u64,
+                line: line(k),
+            };
+        }
+        (self.sum, self.max, self.min, self.quantum) = (sum, mx, mn, q);
+        (self.run_value, self.run_len) = (rv, rl);
+        self.n += xs.len() as u64;
+    }
+
+    /// Classify the run of `len` samples of `v` that just ended (at
+    /// `run_at`), with the extremes up to its end.
+    fn close_run(&mut self, v: f64, len: u64) {
+        let at = self.run_at;
         let run = Run {
             time_s: at.index as f64 / self.fs,
-            line: at.line,
+            line: at.line(),
             samples: len,
             duration_s: len as f64 / self.fs,
             value: v,
@@ -385,10 +462,7 @@ impl QualityDetector {
         if len >= self.opts.clip_min_samples {
             // a run at the running extreme; a later, more extreme sample
             // makes the listed runs obsolete (checked here and in finish)
-            for (ext, current) in [
-                (&mut self.at_max, self.max.0),
-                (&mut self.at_min, self.min.0),
-            ] {
+            for (ext, current) in [(&mut self.at_max, self.max), (&mut self.at_min, self.min)] {
                 if v == current {
                     if ext.value != v {
                         ext.runs.clear();
@@ -409,29 +483,34 @@ impl QualityDetector {
     /// Robust standard deviation of the buffered samples' differences.
     fn sigma(&mut self) -> Option<f64> {
         self.scratch.clear();
-        self.scratch
-            .extend(self.buf.windows(2).map(|w| (w[1].0 - w[0].0).abs()));
+        self.scratch.extend(
+            self.buf
+                .windows(2)
+                .step_by(SCALE_STRIDE)
+                .map(|w| (w[1] - w[0]).abs().to_bits()),
+        );
         if self.scratch.is_empty() {
             return None;
         }
         let mid = self.scratch.len() / 2;
-        let (_, &mut med, _) = self.scratch.select_nth_unstable_by(mid, f64::total_cmp);
+        let med = f64::from_bits(*self.scratch.select_nth_unstable(mid).1);
         if med > 0.0 {
             return Some(MAD_TO_SD * med);
         }
         // more than half the differences are 0: the quantisation step
         self.scratch
             .iter()
-            .copied()
+            .map(|&b| f64::from_bits(b))
             .filter(|&d| d > 0.0)
-            .min_by(f64::total_cmp)
+            .reduce(f64::min)
     }
 
     /// Test the buffered samples for spikes (all that have two samples
-    /// after them; at the end of the record, `last` also the one before
+    /// after them; at the end of the record, `last`, also the one before
     /// the last sample), then drop all but the left neighbour.
     fn test_spikes(&mut self, last: bool) {
-        let full = self.buf.len() >= SEGMENT_LEN / 4;
+        let len = self.buf.len();
+        let full = len >= SEGMENT_LEN / 4;
         let sigma = match (full, self.last_sigma) {
             (false, Some(s)) => Some(s),
             _ => self.sigma(),
@@ -439,88 +518,100 @@ impl QualityDetector {
         if full {
             self.last_sigma = sigma.or(self.last_sigma);
         }
-        let end = self.buf0 + self.buf.len() as u64;
+        let buf0 = self.buf0;
+        let mut j = (self.next_test.max(buf0 + 1) - buf0) as usize;
         if let Some(sigma) = sigma {
             let thr = self.opts.spike_threshold_sd * sigma;
-            let (buf, buf0, fs, cap) = (&self.buf, self.buf0, self.fs, self.opts.listed);
+            let (xs, ls, fs, cap) = (
+                &self.buf[..],
+                &self.buf_lines[..],
+                self.fs,
+                self.opts.listed,
+            );
             let spikes = &mut self.spikes;
-            let x = |i: u64| buf[(i - buf0) as usize];
-            let mut i = self.next_test.max(buf0 + 1);
-            while i + 1 < end {
-                let (a, b1) = (x(i - 1).0, x(i + 1).0);
-                let (xi, line) = x(i);
-                if i + 2 < end {
+            let line = |j: usize| (ls[j] > 0).then_some(ls[j]);
+            // j is tested when j + 2 < len (and at the end when j + 1 < len)
+            let stop = len.saturating_sub(if last { 1 } else { 2 });
+            while j < stop {
+                let (a, xj, b1) = (xs[j - 1], xs[j], xs[j + 1]);
+                let da = xj - a;
+                // both kinds need the jump from the left neighbour
+                // (a NaN difference is no jump)
+                if da.abs().partial_cmp(&thr) != Some(std::cmp::Ordering::Greater) {
+                    j += 1;
+                    continue;
+                }
+                if j + 2 < len {
                     // two samples, both on the same side of both neighbours
-                    let b2 = x(i + 2).0;
-                    let d = [xi - a, xi - b2, b1 - a, b1 - b2];
-                    let side = d[0].signum();
+                    let b2 = xs[j + 2];
+                    let d = [da, xj - b2, b1 - a, b1 - b2];
+                    let side = da.signum();
                     if d.iter().all(|&v| v.abs() > thr && v.signum() == side) {
-                        let (da, db) = (d[0].abs().min(d[1].abs()), d[2].abs().min(d[3].abs()));
-                        let (value, dev) = if da >= db { (xi, da) } else { (b1, db) };
+                        let (d1, d2) = (d[0].abs().min(d[1].abs()), d[2].abs().min(d[3].abs()));
+                        let (value, dev) = if d1 >= d2 { (xj, d1) } else { (b1, d2) };
                         spikes.add(
                             cap,
                             Spike {
-                                time_s: i as f64 / fs,
-                                line,
+                                time_s: (buf0 + j as u64) as f64 / fs,
+                                line: line(j),
                                 samples: 2,
                                 value,
                                 deviation_sd: dev / sigma,
                             },
                         );
-                        i += 2;
+                        j += 2;
                         continue;
                     }
-                } else if !last {
-                    // wait for the second sample after it
-                    break;
                 }
-                let (da, db) = (xi - a, xi - b1);
-                if da.abs() > thr && db.abs() > thr && da.signum() == db.signum() {
+                let db = xj - b1;
+                if db.abs() > thr && da.signum() == db.signum() {
                     spikes.add(
                         cap,
                         Spike {
-                            time_s: i as f64 / fs,
-                            line,
+                            time_s: (buf0 + j as u64) as f64 / fs,
+                            line: line(j),
                             samples: 1,
-                            value: xi,
+                            value: xj,
                             deviation_sd: da.abs().min(db.abs()) / sigma,
                         },
                     );
                 }
-                i += 1;
+                j += 1;
             }
-            self.next_test = i;
         } else {
-            self.next_test = end.saturating_sub(2).max(self.next_test);
+            j = j.max(len.saturating_sub(2));
         }
+        self.next_test = buf0 + j as u64;
         // keep the left neighbour of the next sample to test
-        let keep_from = self.next_test.saturating_sub(1).max(self.buf0);
-        let drop = (keep_from - self.buf0) as usize;
-        self.buf.drain(..drop.min(self.buf.len()));
+        let drop = j.saturating_sub(1).min(len);
+        self.buf.drain(..drop);
+        self.buf_lines.drain(..drop);
         self.buf0 += drop as u64;
     }
 
     /// The data quality of the axis.
     pub fn finish(mut self) -> AxisQuality {
-        self.close_run();
+        if self.run_len >= self.min_run {
+            self.close_run(self.run_value, self.run_len);
+        }
         self.test_spikes(true);
         let fs = self.fs;
         let (peak_time_s, peak_line, peak_value) = if self.n == 0 {
             (None, None, None)
         } else {
             let mean = self.shift + self.sum / self.n as f64;
-            let (v, at) = if self.max.0 - mean >= mean - self.min.0 {
-                self.max
+            let (v, at) = if self.max - mean >= mean - self.min {
+                (self.max, self.max_at)
             } else {
-                self.min
+                (self.min, self.min_at)
             };
-            (Some(at.index as f64 / fs), at.line, Some(v))
+            (Some(at.index as f64 / fs), at.line(), Some(v))
         };
         // runs listed at an extreme that a later sample went beyond are void
         let mut clipped: Vec<Run> = Vec::new();
         let mut clipped_count = 0;
         let mean = self.shift + self.sum / self.n.max(1) as f64;
-        for (ext, value) in [(&self.at_max, self.max.0), (&self.at_min, self.min.0)] {
+        for (ext, value) in [(&self.at_max, self.max), (&self.at_min, self.min)] {
             // on data spanning a few quantisation steps the extremes repeat
             // by chance (a constant record has no extreme at all)
             let span = (value - mean).abs() >= CLIP_MIN_STEPS * self.quantum;
@@ -818,7 +909,7 @@ mod tests {
                 ..Default::default()
             },
             QualityOptions {
-                dropout_min_samples: 0,
+                dropout_min_samples: 1,
                 ..Default::default()
             },
         ] {
