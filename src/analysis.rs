@@ -6,8 +6,10 @@
 //! [`SosFilter`](crate::weighting::SosFilter) that owns its state (primed with
 //! the first sample so a gravity offset causes no start transient) and pushed
 //! into one [`AxisAccumulator`] per axis. Memory depends on the block size.
-//! The FFT path (`Method::Fft`) is exact in the frequency domain but holds the
-//! record in memory.
+//! The FFT path (`Method::Fft`) applies the analog response in the frequency
+//! domain, from the same start state (the record held at its first-second
+//! mean before it, its last-second mean after it), and holds the record in
+//! memory.
 
 use crate::error::{Error, Result};
 use crate::exposure::{
@@ -37,13 +39,14 @@ pub const MAX_SAMPLE_RATE_HZ: f64 = 1e6;
 pub const MAX_WINDOW_SAMPLES: f64 = 1e7;
 
 /// How the weighting is applied.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Method {
     /// Streaming cascaded second-order sections (constant memory).
     #[default]
     Iir,
-    /// Exact analog response applied by FFT (whole record in memory).
+    /// Analog response applied by FFT, record held at its first/last-second
+    /// mean outside (whole record in memory).
     Fft,
 }
 
@@ -64,7 +67,7 @@ pub struct AnalysisOptions {
     pub weightings: [Weighting; 3],
     /// Multiplying factors k per axis for A(8) and VDV (default health 1.4, 1.4, 1).
     pub k: [f64; 3],
-    /// IIR (streaming) or FFT (exact).
+    /// IIR (streaming) or FFT (analog response, whole record in memory).
     pub method: Method,
     /// Running r.m.s. integration time, s.
     pub tau_s: f64,
@@ -704,7 +707,9 @@ impl AnalysisSink {
                 weighting: opts.weightings[i],
                 filter,
                 acc,
-                spectrum: opts.spectrum.then(|| SpectrumAccumulator::new(fs)),
+                spectrum: opts.spectrum.then(|| {
+                    SpectrumAccumulator::for_axis(fs, opts.weightings[i], i == z && opts.msdv)
+                }),
                 scratch: Vec::new(),
                 primed: false,
                 pending: Vec::new(),
@@ -767,7 +772,9 @@ impl AnalysisSink {
             if let Some(raw) = chain.held.take() {
                 // FFT path: the analog response applied to the whole record
                 if !raw.is_empty() {
-                    let w = weighting::weight_fft(chain.weighting, fs, &raw)?;
+                    // held at the mean of the first (last) prime_len samples
+                    // outside the record: the IIR path's start state
+                    let w = weighting::weight_fft_held(chain.weighting, fs, &raw, chain.prime_len)?;
                     chain.acc.push(&raw, &w);
                     // the IIR-only accumulators start like the streaming path
                     let n = chain.prime_len.min(raw.len());
@@ -783,13 +790,10 @@ impl AnalysisSink {
         let mut axes = BTreeMap::new();
         for (i, chain) in self.chains.iter_mut().enumerate() {
             let Some(chain) = chain else { continue };
-            let metrics = chain.acc.finish(opts.running).map_err(|e| match e {
-                Error::Input { message, .. } => Error::Input {
-                    path: Some(input.path.clone().into()),
-                    message,
-                },
-                other => other,
-            })?;
+            let metrics = chain
+                .acc
+                .finish(opts.running)
+                .map_err(|e| e.in_file(input.path.clone()))?;
             let w = opts.weightings[i];
 
             let spectrum = chain.spectrum.as_ref().map(|s| s.finish(w));

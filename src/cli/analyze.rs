@@ -107,15 +107,35 @@ pub struct EvalArgs {
     /// Override multiplying factors k per axis, e.g. `x=1,y=1` (default health: 1.4, 1.4, 1).
     #[arg(long, value_name = "AXIS=K,...")]
     pub k: Option<String>,
-    /// Weighting method: streaming IIR (default) or exact FFT (record held in memory).
-    #[arg(long, value_enum, default_value_t = Method::Iir)]
-    pub method: Method,
+    /// Weighting method: streaming IIR (default) or FFT (analog response; record held in memory,
+    /// same start convention: held at its first-second mean before, last-second mean after).
+    #[arg(long, value_enum, default_value_t = MethodArg::Iir)]
+    pub method: MethodArg,
     /// Running r.m.s. integration time tau for MTVV, s (ISO 2631-1 6.3.1).
     #[arg(long, value_name = "S", default_value_t = 1.0)]
     pub tau: f64,
     /// Running r.m.s. for MTVV: linear (eq. 2) or exponential (eq. 3).
     #[arg(long, value_enum, default_value_t = RunningArg::Linear)]
     pub running: RunningArg,
+}
+
+/// Weighting method on the command line (the library's [`Method`] carries
+/// no CLI types).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodArg {
+    /// Streaming cascaded second-order sections (constant memory).
+    Iir,
+    /// Analog response applied by FFT (whole record in memory).
+    Fft,
+}
+
+impl From<MethodArg> for Method {
+    fn from(m: MethodArg) -> Method {
+        match m {
+            MethodArg::Iir => Method::Iir,
+            MethodArg::Fft => Method::Fft,
+        }
+    }
 }
 
 /// Running r.m.s. choice on the command line.
@@ -129,7 +149,7 @@ impl EvalArgs {
     /// Library options (exposure time set by the caller).
     pub fn options(&self, exposure_s: f64) -> anyhow::Result<AnalysisOptions> {
         let mut o = AnalysisOptions {
-            method: self.method,
+            method: self.method.into(),
             tau_s: self.tau,
             running: match self.running {
                 RunningArg::Linear => RunningMethod::Linear,
@@ -198,7 +218,8 @@ pub struct Args {
     /// Daily exposure duration with its unit: 8h, 2.5h, 6,5h, 150min, 28800s, 6:30 (a bare number is refused).
     #[arg(long, value_name = "DURATION", default_value = "8h")]
     pub exposure_time: String,
-    /// Also compute the 1/3-octave band spectrum 0.5-80 Hz (unweighted and weighted).
+    /// Also compute the 1/3-octave band spectrum 0.5-80 Hz (unweighted and weighted) of the whole
+    /// record; on z with --msdv from 0.08 Hz (Wf bands).
     #[arg(long)]
     pub spectrum: bool,
     #[command(flatten)]

@@ -54,7 +54,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let text = match args.format {
         Format::Table => wbv::report::assess::assessment_text(&a),
         Format::Json => wbv::report::to_json(&a)?,
-        Format::Csv => wbv::report::assess::assessment_csv(&a),
+        Format::Csv => wbv::report::assess::assessment_csv(&a)?,
     };
     emit(args.output.as_deref(), &text)
 }
@@ -71,7 +71,7 @@ pub fn quick_report(
     if eval.weighting.is_some()
         || eval.k.is_some()
         || eval.tau != 1.0
-        || eval.method != wbv::analysis::Method::Iir
+        || eval.method != super::analyze::MethodArg::Iir
     {
         anyhow::bail!("--report uses the standard health evaluation of `wbv assess` (Wd/Wk, k 1.4/1.4/1, IIR, tau 1 s): drop --weighting, --k, --method and --tau, or leave out --report");
     }
