@@ -229,6 +229,20 @@ fn main() {
     let a = analyze_source(&mut rec, &AnalysisOptions::default(), None).expect("analyze");
     let t_kernel = t.elapsed().as_secs_f64();
     std::hint::black_box(a);
+    // the same without the data-quality checks (peak, spikes, runs)
+    rec.rewind();
+    let bare = AnalysisOptions {
+        quality: None,
+        ..AnalysisOptions::default()
+    };
+    let t = Instant::now();
+    let a = analyze_source(&mut rec, &bare, None).expect("analyze");
+    let t_bare = t.elapsed().as_secs_f64();
+    std::hint::black_box(a);
+    println!(
+        "data-quality checks: kernel {:.2}x the time without them ({t_kernel:.2} s vs {t_bare:.2} s)",
+        t_kernel / t_bare
+    );
     let axis_samples = 3.0 * m as f64;
     println!(
         "weighting+metrics kernel (1 thread): {:.1} M axis-samples/s ({:.1}x the time of a plain sum of squares, which runs {:.0} M/s)",
