@@ -47,10 +47,7 @@ impl LineReader {
     pub fn next_line(&mut self) -> Result<Option<(u64, &[u8])>, LineError> {
         let mut scan_from = self.start;
         loop {
-            if let Some(pos) = self.buf[scan_from..self.end]
-                .iter()
-                .position(|&b| b == b'\n')
-            {
+            if let Some(pos) = memchr::memchr(b'\n', &self.buf[scan_from..self.end]) {
                 let nl = scan_from + pos;
                 let s = self.start;
                 self.start = nl + 1;
