@@ -257,6 +257,83 @@ mod tests {
         }
     }
 
+    /// The block kernel (`run`, state held in locals, monomorphised per
+    /// section count) against a straightforward per-sample loop over the
+    /// filter's own fields doing the same operations in the same order:
+    /// equal bit for bit, with the state carried across blocks of odd sizes
+    /// and a gravity offset primed. A reordering of the arithmetic in
+    /// either (e.g. for vectorisation) fails here.
+    #[test]
+    fn block_kernel_equals_fieldwise_per_sample_loop() {
+        fn reference(f: &mut SosFilter, x: f64) -> f64 {
+            let k0 = usize::from(f.hp);
+            let m = f.len - k0 - usize::from(f.ap);
+            let mut v = x;
+            if f.hp {
+                let (c, s) = (f.sections[0], &mut f.state[0]);
+                let y = v + s[0];
+                s[0] = s[1] - (v + v) - c.a1 * y;
+                s[1] = v - c.a2 * y;
+                v = y;
+            }
+            for k in k0..k0 + m {
+                let (c, s) = (f.sections[k], &mut f.state[k]);
+                let y = c.b0 * v + s[0];
+                s[0] = c.b1 * v - c.a1 * y + s[1];
+                s[1] = c.b2 * v - c.a2 * y;
+                v = y;
+            }
+            if f.ap {
+                let k = k0 + m;
+                let a = f.sections[k].b0;
+                let y = a * v + f.state[k][0];
+                f.state[k][0] = v - a * y;
+                v = y;
+            }
+            match f.delay {
+                0 => v,
+                1 => std::mem::replace(&mut f.line[0], v),
+                _ => {
+                    let out = f.line[0];
+                    f.line = [f.line[1], v];
+                    out
+                }
+            }
+        }
+        let mut st = 0x9e37_79b9_7f4a_7c15u64;
+        let x: Vec<f64> = (0..30_000)
+            .map(|_| {
+                st ^= st << 13;
+                st ^= st >> 7;
+                st ^= st << 17;
+                9.81 + (st >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+            })
+            .collect();
+        for fs in [1000.0, 2000.0, 5000.0] {
+            for w in Weighting::ALL {
+                let plan = SosPlan::design(w, fs).unwrap();
+                let (mut fa, mut fb) = (plan.filter(), plan.filter());
+                fa.prime(x[0]);
+                fb.prime(x[0]);
+                let mut y = x.clone();
+                let mut at = 0;
+                for bs in [1usize, 3, 1000, 17, 4096].iter().cycle() {
+                    if at >= y.len() {
+                        break;
+                    }
+                    let e = (at + bs).min(y.len());
+                    fa.process_block(&mut y[at..e]);
+                    at = e;
+                }
+                for (i, (&xi, &yi)) in x.iter().zip(&y).enumerate() {
+                    let r = reference(&mut fb, xi);
+                    assert_eq!(r.to_bits(), yi.to_bits(), "{w} at {fs} Hz, sample {i}");
+                }
+                assert_eq!(fa.state, fb.state, "{w} at {fs} Hz: final state");
+            }
+        }
+    }
+
     #[test]
     fn fast_kernel_matches_plan_sections() {
         // The optimised kernel (gain folding, first-order all-pass) against
