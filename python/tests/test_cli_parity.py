@@ -68,7 +68,15 @@ def test_analyze_numpy_equals_cli(wbv_bin):
     py = wbv.analyze(acc, fs)
     assert py["input"]["path"] == "numpy array" and py["input"]["notes"] == []
     assert py["input"]["samples"] == cli["input"]["samples"]
-    assert_same(py, cli, skip=("input",))
+    # an array has no file lines: every quality line is null there, the
+    # times and values equal the CLI's
+    for ax, r in py["axes"].items():
+        q = r["quality"]
+        assert q["peak_line"] is None, ax
+        assert isinstance(cli["axes"][ax]["quality"]["peak_line"], int), ax
+        for kind in ("spikes", "clipped_runs", "flat_runs", "dropouts"):
+            assert all(e.get("line") is None for e in q[kind]), (ax, kind)
+    assert_same(py, cli, skip=("input", "peak_line", "line"))
 
 
 def _header_rows(path):
