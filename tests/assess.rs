@@ -5,7 +5,9 @@
 
 mod common;
 
-use common::{browser_or_skip, expect_error, render_in_chromium, tool_or_skip, wbv};
+use common::{
+    browser_or_skip, expect_error, html_data_table, render_in_chromium, tool_or_skip, wbv,
+};
 use serde_json::Value;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -504,39 +506,12 @@ fn parse_csv(text: &str) -> (Vec<String>, Vec<Vec<String>>) {
     (header, rows)
 }
 
-fn unescape(s: &str) -> String {
-    s.replace("&lt;", "<")
-        .replace("&gt;", ">")
-        .replace("&quot;", "\"")
-        .replace("&amp;", "&")
-}
-
 /// The table inside `<div class="tbl" id="t-ID">`: its `data-key`s and rows.
 fn parse_html_table(html: &str, id: &str) -> (Vec<String>, Vec<Vec<String>>) {
     let start = html
         .find(&format!("<div class=\"tbl\" id=\"t-{id}\">"))
         .unwrap_or_else(|| panic!("table {id} in the HTML"));
-    let t = &html[start..];
-    let t = &t[..t.find("</table>").unwrap()];
-    let keys = t
-        .split("data-key=\"")
-        .skip(1)
-        .map(|s| s[..s.find('"').unwrap()].to_string())
-        .collect();
-    let rows = t
-        .split("<tr class=")
-        .skip(1)
-        .map(|r| {
-            r.split("<td")
-                .skip(1)
-                .map(|c| {
-                    let c = &c[c.find('>').unwrap() + 1..];
-                    unescape(&c[..c.find("</td>").unwrap()])
-                })
-                .collect()
-        })
-        .collect();
-    (keys, rows)
+    html_data_table(&html[start..])
 }
 
 /// Text blocks of `wbv assess --format table` after the two heading lines:

@@ -5,6 +5,9 @@
 //! ratios) checked against values recomputed here from the JSON, and
 //! non-default limits flowing through compare, fleet and the report.
 
+mod common;
+
+use common::html_data_table;
 use serde_json::Value;
 use std::path::Path;
 use wbv::analysis::{analyze_source, AnalysisOptions};
@@ -144,38 +147,12 @@ fn parse_text_table(text: &str, header: &[&str], n: usize) -> Vec<Vec<String>> {
         .collect()
 }
 
-fn unescape(s: &str) -> String {
-    s.replace("&lt;", "<")
-        .replace("&gt;", ">")
-        .replace("&amp;", "&")
-}
-
 /// Parse every `<table class="data">` of an HTML page: (data-keys, rows).
 fn parse_html_tables(html: &str) -> Vec<(Vec<String>, Vec<Vec<String>>)> {
-    let mut out = Vec::new();
-    for t in html.split("<table class=\"data\">").skip(1) {
-        let t = &t[..t.find("</table>").unwrap()];
-        let keys: Vec<String> = t
-            .split("data-key=\"")
-            .skip(1)
-            .map(|s| s[..s.find('"').unwrap()].to_string())
-            .collect();
-        let rows: Vec<Vec<String>> = t
-            .split("<tr class=")
-            .skip(1)
-            .map(|r| {
-                r.split("<td")
-                    .skip(1)
-                    .map(|c| {
-                        let c = &c[c.find('>').unwrap() + 1..];
-                        unescape(&c[..c.find("</td>").unwrap()])
-                    })
-                    .collect()
-            })
-            .collect();
-        out.push((keys, rows));
-    }
-    out
+    html.split("<table class=\"data\">")
+        .skip(1)
+        .map(html_data_table)
+        .collect()
 }
 
 fn table_header<R>(cols: &[schema::Column<R>]) -> Vec<&'static str> {

@@ -125,3 +125,36 @@ pub fn tool_or_skip(tool: &str, package: &str, test: &str) -> Option<()> {
     eprintln!("SKIPPED {test}: no {tool} found (apt-get install {package})");
     None
 }
+
+/// Undo the HTML escaping of a report cell.
+pub fn html_unescape(s: &str) -> String {
+    s.replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&quot;", "\"")
+        .replace("&amp;", "&")
+}
+
+/// One report table (the text from its `<table` to its `</table>`): the
+/// columns' `data-key`s and the rows' cells, unescaped.
+pub fn html_data_table(t: &str) -> (Vec<String>, Vec<Vec<String>>) {
+    let t = &t[..t.find("</table>").expect("</table>")];
+    let keys = t
+        .split("data-key=\"")
+        .skip(1)
+        .map(|s| s[..s.find('"').unwrap()].to_string())
+        .collect();
+    let rows = t
+        .split("<tr class=")
+        .skip(1)
+        .map(|r| {
+            r.split("<td")
+                .skip(1)
+                .map(|c| {
+                    let c = &c[c.find('>').unwrap() + 1..];
+                    html_unescape(&c[..c.find("</td>").unwrap()])
+                })
+                .collect()
+        })
+        .collect();
+    (keys, rows)
+}
