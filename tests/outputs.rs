@@ -976,3 +976,50 @@ fn comparison_and_fleet_bar_charts_show_the_json_values() {
         check_bars(&format!("fleet {id}"), got, &want, elv);
     }
 }
+
+#[test]
+fn fleet_plan_csv_and_table_match_the_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = fleet_file(dir.path());
+    let jobs = wbv::fleet_batch::plan(&f);
+    assert!(jobs.len() >= 2, "a plan with several tasks");
+    let json = serde_json::to_value(&jobs).unwrap();
+    let json = json.as_array().unwrap();
+    let cols = schema::fleet_plan();
+    let cell = |j: &Value, key: &str| -> String {
+        match &j[key] {
+            Value::Array(m) => m
+                .iter()
+                .map(|v| v.as_f64().unwrap().to_string())
+                .collect::<Vec<_>>()
+                .join(","),
+            Value::String(s) => s.clone(),
+            v => v.to_string(),
+        }
+    };
+    let (header, rows) = parse_csv(&report::fleet_plan_csv(&jobs).unwrap());
+    assert_eq!(header, keys(&cols), "CSV header is the schema");
+    assert_eq!(rows.len(), json.len());
+    for (row, j) in rows.iter().zip(json) {
+        for (c, key) in row.iter().zip(keys(&cols)) {
+            if key == "hours" {
+                let h: f64 = c.parse().unwrap();
+                assert_eq!(h, j[key].as_f64().unwrap(), "plan CSV hours");
+            } else {
+                assert_eq!(c, &cell(j, key), "plan CSV column {key}");
+            }
+        }
+    }
+    let text = report::fleet_plan_table(&jobs);
+    let rows = parse_text_table(&text, &table_header(&cols), jobs.len());
+    for (row, j) in rows.iter().zip(json) {
+        for (c, key) in row.iter().zip(keys(&cols)) {
+            let want = if key == "hours" {
+                format!("{:.2}", j[key].as_f64().unwrap())
+            } else {
+                cell(j, key)
+            };
+            assert_eq!(c, &want, "plan table column {key}");
+        }
+    }
+}

@@ -5,7 +5,6 @@
 use super::analyze::EvalArgs;
 use super::common::{emit, progress_bar, with_progress, Format};
 use anyhow::Context;
-use std::fmt::Write;
 use std::path::PathBuf;
 use wbv::fleet::Fleet;
 use wbv::fleet_batch;
@@ -51,7 +50,8 @@ pub fn run(
         let jobs = fleet_batch::plan(fleet);
         let text = match format {
             Format::Json => wbv::report::to_json(&jobs)?,
-            _ => plan_table(&jobs),
+            Format::Table => wbv::report::fleet_plan_table(&jobs),
+            Format::Csv => wbv::report::fleet_plan_csv(&jobs)?,
         };
         return emit(output, &text);
     }
@@ -86,25 +86,4 @@ pub fn run(
         Format::Csv => wbv::report::fleet_operators_csv(&result)?,
     };
     emit(output, &text)
-}
-
-fn plan_table(jobs: &[fleet_batch::PlannedTask]) -> String {
-    let mut s = format!(
-        "{:>5}  {:<16} {:<28} {:>6}  {:<20} input\n",
-        "index", "machine", "task", "hours", "masses_kg"
-    );
-    for j in jobs {
-        let masses: Vec<String> = j.masses_kg.iter().map(|m| m.to_string()).collect();
-        let _ = writeln!(
-            s,
-            "{:>5}  {:<16} {:<28} {:>6}  {:<20} {}",
-            j.index,
-            j.machine,
-            j.task,
-            j.hours,
-            masses.join(","),
-            j.input
-        );
-    }
-    s
 }

@@ -3,6 +3,7 @@
 
 use super::{csv, schema, text};
 use crate::fleet::{FleetResult, OptionSummary};
+use crate::fleet_batch::PlannedTask;
 use crate::signal::Axis;
 use std::fmt::Write;
 
@@ -11,6 +12,19 @@ pub fn ranked(f: &FleetResult) -> Vec<OptionSummary> {
     let mut v = f.summary.clone();
     v.sort_by_key(|s| s.rank);
     v
+}
+
+/// `wbv fleet --plan --format table`.
+pub fn fleet_plan_table(jobs: &[PlannedTask]) -> String {
+    text::table(&schema::fleet_plan(), jobs)
+}
+
+/// `wbv fleet --plan --format csv`.
+///
+/// # Errors
+/// CSV writer errors.
+pub fn fleet_plan_csv(jobs: &[PlannedTask]) -> crate::Result<String> {
+    csv::csv(&schema::fleet_plan(), jobs)
 }
 
 /// `wbv fleet --format table` (also printed by `wbv demo`).

@@ -24,7 +24,9 @@ pub mod transmissibility;
 
 pub use compare::{compare_csv, compare_table, findings};
 pub use daily::{daily_csv, daily_table};
-pub use fleet::{fleet_operators_csv, fleet_summary_csv, fleet_table};
+pub use fleet::{
+    fleet_operators_csv, fleet_plan_csv, fleet_plan_table, fleet_summary_csv, fleet_table,
+};
 pub use transmissibility::{transmissibility_csv, transmissibility_table};
 
 use crate::analysis::Analysis;

@@ -14,6 +14,7 @@ use crate::analysis::{Analysis, AxisResult};
 use crate::compare::SeatResult;
 use crate::exposure::{Daily, Exposure, HealthZone, OperationShare, Status};
 use crate::fleet::{FleetResult, OperatorResult, OptionDay, OptionSummary};
+use crate::fleet_batch::PlannedTask;
 use crate::metrics::comfort::Comfort;
 use crate::signal::Axis;
 use crate::sim::{Curve, Point};
@@ -419,6 +420,21 @@ pub fn fleet_summary() -> Vec<Column<OptionSummary>> {
     ];
     cols.extend(super::shocks::fleet_summary_columns());
     cols
+}
+
+/// The map jobs of `wbv fleet --plan`: one row per task (an array job).
+pub fn fleet_plan() -> Vec<Column<PlannedTask>> {
+    vec![
+        Column::new("index", "index", "", |j| Cell::Int(j.index as u64)),
+        Column::new("machine", "machine", "", |j| text(&j.machine)),
+        Column::new("task", "task", "", |j| text(&j.task)),
+        Column::new("hours", "hours", "h", |j| Cell::num(j.hours, 2)),
+        Column::new("masses_kg", "masses", "kg", |j| {
+            let m: Vec<String> = j.masses_kg.iter().map(|m| m.to_string()).collect();
+            Cell::Text(m.join(","))
+        }),
+        Column::new("input", "input", "", |j| text(&j.input)),
+    ]
 }
 
 /// The rows of the transmissibility table: every point of every curve.
