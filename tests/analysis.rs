@@ -350,3 +350,24 @@ fn threaded_reader_gives_identical_results() {
     let b = wbv::analysis::analyze_source_threaded(&mut rec, &o, None).unwrap();
     assert_eq!(a, b);
 }
+
+#[test]
+fn the_table_names_the_method_and_running_rms() {
+    // what a user copies out with the numbers: which method produced them
+    for (m, word) in [
+        (Method::Iir, "weighting by iir"),
+        (Method::Fft, "weighting by fft"),
+    ] {
+        let opts = AnalysisOptions {
+            method: m,
+            ..z_opts(Weighting::Wk)
+        };
+        let a = run(
+            Record::new(500.0, None, None, Some(noise(500.0, 20.0, 3))),
+            &opts,
+        );
+        let t = wbv::report::analysis_table(&a);
+        assert!(t.contains(word), "{word} missing in\n{t}");
+        assert!(t.contains("running r.m.s. linear tau = 1 s"), "{t}");
+    }
+}
