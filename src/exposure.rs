@@ -813,6 +813,14 @@ mod tests {
         assert_eq!(e.hgcz_b1, HealthZone::CautionZone);
         assert_eq!(e.hgcz_b2, HealthZone::AboveZone);
         assert!(HealthZone::BelowZone < HealthZone::CautionZone);
+        // the words the tables and reports print
+        for (zone, words) in [
+            (HealthZone::BelowZone, "below the caution zone"),
+            (HealthZone::CautionZone, "in the caution zone"),
+            (HealthZone::AboveZone, "above the caution zone"),
+        ] {
+            assert_eq!(zone.to_string(), words);
+        }
     }
 
     #[test]
