@@ -6,6 +6,9 @@
 //! and located alike. Odd lines (exponents, quotes, NaN, empty cells,
 //! comments, blank lines, values beyond the bound) are placed after the
 //! look-ahead so the fused parser is running when it meets them.
+//! `RowParser::FusedParallel` (the default: the second half of every
+//! buffered slab parsed on a helper thread) must give the same again, with
+//! the odd line in either half.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -61,8 +64,16 @@ fn read(path: &Path, opts: &CsvOptions, parser: RowParser) -> (Result<Outcome, S
 fn same(path: &Path, opts: &CsvOptions) -> u64 {
     let (general, g_fused) = read(path, opts, RowParser::General);
     let (fused, n) = read(path, opts, RowParser::Fused);
+    let (parallel, n_par) = read(path, opts, RowParser::FusedParallel);
     assert_eq!(g_fused, 0, "the general parser alone never fuses");
     assert_eq!(fused, general, "{} with {opts:?}", path.display());
+    assert_eq!(
+        parallel,
+        general,
+        "two threads: {} with {opts:?}",
+        path.display()
+    );
+    assert_eq!(n_par, n, "two threads accept the same lines");
     n
 }
 
@@ -205,9 +216,11 @@ fn generated_layouts_read_alike_with_and_without_time() {
 }
 
 /// The odd lines a log can have, each at row 3000 (after the look-ahead).
-fn odd_lines(d: &str, comma: bool, time: bool) -> Vec<(&'static str, String)> {
+/// Odd lines to put at data row `row` (time column in ms: 2 ms steps).
+fn odd_lines(d: &str, comma: bool, time: bool, row: usize) -> Vec<(&'static str, String)> {
+    let t_ms = 2 * row;
     let t = if time {
-        format!("6000{d}")
+        format!("{t_ms}{d}")
     } else {
         String::new()
     };
@@ -279,11 +292,15 @@ fn odd_lines(d: &str, comma: bool, time: bool) -> Vec<(&'static str, String)> {
         ));
         v.push((
             "time jump",
-            format!("6100{d}{}", dec(&format!("0.5{d}0.1{d}3{d}9.81"))),
+            format!("{}{d}{}", t_ms + 100, dec(&format!("0.5{d}0.1{d}3{d}9.81"))),
         ));
         v.push((
             "time exponent",
-            format!("6.0e3{d}{}", dec(&format!("0.5{d}0.1{d}3{d}9.81"))),
+            format!(
+                "{}e3{d}{}",
+                t_ms as f64 / 1000.0,
+                dec(&format!("0.5{d}0.1{d}3{d}9.81"))
+            ),
         ));
     }
     v
@@ -295,13 +312,20 @@ fn odd_lines_mid_file_give_the_same_rows_or_the_same_error() {
     let mut errors = 0;
     for (name, d, comma) in layouts() {
         for time in [false, true] {
-            for (what, line) in odd_lines(d, comma, time) {
+            // after the look-ahead (1024 rows), the buffered slab is rows
+            // 1024..4000: row 3000 is in its second half (parsed on the
+            // helper thread by `RowParser::FusedParallel`), row 1500 in the first
+            for ((what, line), at_row) in [3000, 1500].into_iter().flat_map(|row| {
+                odd_lines(d, comma, time, row)
+                    .into_iter()
+                    .map(move |o| (o, row))
+            }) {
                 let g = Gen {
                     delim: d,
                     comma,
                     time: time.then_some("time_ms"),
                     n: 4000,
-                    odd: vec![(3000, line)],
+                    odd: vec![(at_row, line)],
                 };
                 let p = g.write(dir.path(), "odd.txt");
                 for o in [
@@ -317,16 +341,27 @@ fn odd_lines_mid_file_give_the_same_rows_or_the_same_error() {
                 ] {
                     let (general, _) = read(&p, &o, RowParser::General);
                     let (fused, n) = read(&p, &o, RowParser::Fused);
+                    assert_eq!(
+                        read(&p, &o, RowParser::FusedParallel).0,
+                        general,
+                        "two threads"
+                    );
+                    let (parallel, n_par) = read(&p, &o, RowParser::FusedParallel);
                     assert_eq!(fused, general, "{name} time={time} {what} {o:?}");
-                    assert!(n > 2000, "{name} {what}: fused {n}");
+                    assert_eq!(
+                        parallel, general,
+                        "two threads: {name} time={time} {what} at {at_row} {o:?}"
+                    );
+                    assert_eq!(n_par, n, "{name} {what} at {at_row}");
+                    assert!(n as usize > at_row - 1000, "{name} {what}: fused {n}");
                     if let Err(e) = &general {
                         errors += 1;
                         // located at the odd line (file line = row + 3), or
                         // for a time jump resampled across, the row after it
                         let at = if what == "time jump" && o.resample {
-                            3004
+                            at_row + 4
                         } else {
-                            3003
+                            at_row + 3
                         };
                         assert!(e.contains(&format!("line: {at},")), "{what}: {e}");
                     }

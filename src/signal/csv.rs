@@ -33,7 +33,7 @@
 //! gap filled is reported ([`GapSummary`]).
 
 use super::encoding;
-use super::fast::{FastRow, RowParser};
+use super::fast::{FastRow, RowParser, SlabParser};
 #[cfg(test)]
 use super::layout::HeaderKind;
 use super::layout::{line_err, split, Delimiter, Layout, Origin, TimeColumn};
@@ -349,6 +349,14 @@ pub struct CsvSource {
     rate_note: Option<String>,
     /// The fused row parser for the common case ([`super::fast`]).
     fast: Option<FastRow>,
+    /// Rows parsed a slab at a time by the fused parser, not yet emitted
+    /// (from `bulk_pos` on), and scratch space for the second half.
+    bulk: Vec<Row>,
+    bulk_pos: usize,
+    /// Parses the buffered lines a slab at a time, in two halves at once.
+    slabs: Option<SlabParser>,
+    /// The slab parser may use its helper thread ([`RowParser::FusedParallel`]).
+    parallel_slabs: bool,
 }
 
 impl std::fmt::Debug for CsvSource {
@@ -383,7 +391,7 @@ impl CsvSource {
         inner: Box<dyn Read + Send>,
         opts: &CsvOptions,
     ) -> Result<CsvSource> {
-        Self::from_reader_with(path, inner, opts, RowParser::Fused)
+        Self::from_reader_with(path, inner, opts, RowParser::default())
     }
 
     /// [`CsvSource::from_reader`] with the row parser chosen (the general
@@ -431,10 +439,15 @@ impl CsvSource {
             gaps: GapSummary::default(),
             rate_note: None,
             fast: None,
+            bulk: Vec::new(),
+            bulk_pos: 0,
+            slabs: None,
+            parallel_slabs: false,
         };
-        if parser == RowParser::Fused {
+        if parser != RowParser::General {
             src.fast = FastRow::new(&src.layout, max_accel);
         }
+        src.parallel_slabs = parser == RowParser::FusedParallel;
         src.fill_lookahead()?;
         src.fix_rate(opts)?;
         if !opts.no_unit_check {
@@ -809,7 +822,42 @@ impl CsvSource {
         if let Some(r) = self.lookahead.pop_front() {
             return Ok(Some(r));
         }
+        if self.bulk_pos == self.bulk.len() {
+            self.refill_bulk();
+        }
+        if let Some(&r) = self.bulk.get(self.bulk_pos) {
+            self.bulk_pos += 1;
+            return Ok(Some(r));
+        }
         self.read_row()
+    }
+
+    /// Parse every plain data line now buffered with the fused parser, in
+    /// two halves at once ([`SlabParser`]), into `bulk`. Stops at
+    /// the first line that needs the line-by-line path ([`CsvSource::read_row`]:
+    /// comments, blank lines, declined lines, the end of the buffer), which
+    /// then goes on from exactly there, so rows, line numbers, notes and
+    /// errors are those of the line-by-line path.
+    fn refill_bulk(&mut self) {
+        self.bulk.clear();
+        self.bulk_pos = 0;
+        let Some(fast) = self.fast.as_mut().filter(|f| f.enabled()) else {
+            return;
+        };
+        if !self.pending.is_empty() {
+            return;
+        }
+        let Some((first, slab)) = self.lines.buffered_lines() else {
+            return;
+        };
+        let parallel = self.parallel_slabs;
+        let slabs = self
+            .slabs
+            .get_or_insert_with(|| SlabParser::new(fast, parallel));
+        let (used, lines) = slabs.parse(fast, slab, first, &mut self.bulk);
+        fast.count_accepted(lines);
+        self.rows += lines;
+        self.lines.consume(used, lines);
     }
 
     fn note_gap(&mut self, line: u64, t: f64, dt: f64) {

@@ -22,8 +22,12 @@
 //! most a partial scan of a few lines.
 
 use super::layout::{Delimiter, Layout};
-use super::lines::POW10;
+use super::lines::{MAX_LINE_BYTES, POW10};
 use super::time::TimeFormat;
+
+/// Slabs at least this long are parsed in two halves at once
+/// ([`SlabParser`]); below it the hand-over costs more than it saves.
+pub const PARALLEL_SLAB_BYTES: usize = 64 * 1024;
 
 /// Declines after which a parser that is mostly declining turns itself off.
 pub const GIVE_UP_AFTER: u64 = 64;
@@ -31,9 +35,13 @@ pub const GIVE_UP_AFTER: u64 = 64;
 /// Which row parser a [`super::CsvSource`] uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum RowParser {
-    /// The fused parser for the common case, the general one for the rest
-    /// (same rows, same errors).
+    /// [`RowParser::Fused`] with the second half of every buffered slab of
+    /// lines parsed on a helper thread ([`SlabParser`]): same rows, same
+    /// errors, about half the reading thread's parsing time.
     #[default]
+    FusedParallel,
+    /// The fused parser for the common case, the general one for the rest
+    /// (same rows, same errors), all on the reading thread.
     Fused,
     /// The general parser for every row (reference for tests and benchmarks).
     General,
@@ -173,10 +181,7 @@ impl FastRow {
         if !self.enabled {
             return None;
         }
-        let r = match self.delim {
-            Some(d) => self.parse_delimited(line, d),
-            None => self.parse_blanks(line),
-        };
+        let r = self.parse_line(line);
         if r.is_some() {
             self.accepted += 1;
         } else {
@@ -186,6 +191,59 @@ impl FastRow {
             }
         }
         r
+    }
+
+    /// [`FastRow::parse`] without counting.
+    #[inline]
+    fn parse_line(&self, line: &[u8]) -> Option<(f64, [f64; 3])> {
+        match self.delim {
+            Some(d) => self.parse_delimited(line, d),
+            None => self.parse_blanks(line),
+        }
+    }
+
+    /// Count `n` lines accepted outside [`FastRow::parse`] (by
+    /// [`SlabParser`]), so the give-up rule sees every line.
+    pub fn count_accepted(&mut self, n: u64) {
+        self.accepted += n;
+    }
+
+    /// Rows of the consecutive data lines at the start of `slab` (complete
+    /// lines, each ending in `\n`, the first numbered `first_line`),
+    /// appended to `out`, up to the first line that is not a plain data line
+    /// the fused parser accepts: blank, a `#` comment, longer than
+    /// [`MAX_LINE_BYTES`], or declined. Returns the bytes and lines used;
+    /// the rest is for the line-by-line path, which then sees exactly the
+    /// lines it would have seen. Each row is the one [`FastRow::parse`]
+    /// gives for its line; nothing is counted.
+    pub fn parse_lines(
+        &self,
+        slab: &[u8],
+        first_line: u64,
+        out: &mut Vec<(u64, f64, [f64; 3])>,
+    ) -> (usize, u64) {
+        let mut pos = 0;
+        let mut line_no = first_line;
+        while let Some(k) = memchr::memchr(b'\n', &slab[pos..]) {
+            let mut line = &slab[pos..pos + k];
+            if let [head @ .., b'\r'] = line {
+                line = head;
+            }
+            if line.len() > MAX_LINE_BYTES {
+                break;
+            }
+            match line.iter().find(|b| !b.is_ascii_whitespace()) {
+                None | Some(&b'#') => break,
+                Some(_) => {}
+            }
+            let Some((t, v)) = self.parse_line(line) else {
+                break;
+            };
+            out.push((line_no, t, v));
+            line_no += 1;
+            pos += k + 1;
+        }
+        (pos, line_no - first_line)
     }
 
     /// Columns separated by one byte; blanks around a cell are allowed.
@@ -301,18 +359,11 @@ impl FastRow {
     #[inline(always)]
     fn number(&self, s: &[u8], i: usize, d: Option<u8>) -> Cell {
         let n = s.len();
-        let mut j = i;
-        let neg = match s.get(j) {
-            Some(b'-') => {
-                j += 1;
-                true
-            }
-            Some(b'+') => {
-                j += 1;
-                false
-            }
-            _ => false,
-        };
+        // the sign without a branch (signs of vibration samples are random,
+        // so a branch on them is mispredicted half the time)
+        let c0 = s.get(i).copied().unwrap_or(0);
+        let neg = c0 == b'-';
+        let mut j = i + usize::from(neg | (c0 == b'+'));
         let (int, ki) = digits8(s, j);
         if ki == 8 {
             return self.number_scalar(s, i, d);
@@ -339,8 +390,9 @@ impl FastRow {
                 return None;
             }
         }
+        // m / 10^k >= 0, so setting the sign bit is exactly -v (also -0.0)
         let v = m as f64 / POW10[frac];
-        Some((if neg { -v } else { v }, j))
+        Some((f64::from_bits(v.to_bits() | (u64::from(neg) << 63)), j))
     }
 
     /// [`FastRow::number`] digit by digit (any length up to 18 digits).
@@ -390,6 +442,159 @@ impl FastRow {
         }
         let v = m as f64 / POW10[frac];
         Some((if neg { -v } else { v }, i))
+    }
+}
+
+/// A parsed row: file line, time (s, or NaN without a time column), x/y/z m/s^2.
+pub type SlabRow = (u64, f64, [f64; 3]);
+
+/// Work for the helper thread: the bytes of a second half and a buffer for its rows.
+type Job = (Vec<u8>, Vec<SlabRow>);
+/// Its result: the buffers back, bytes and lines used.
+type Done = (Vec<u8>, Vec<SlabRow>, usize, u64);
+
+/// [`FastRow::parse_lines`] over slabs split in two halves at a line end,
+/// the second half parsed on a helper thread of its own while the caller
+/// parses the first: the same rows, lines and bytes used as one sequential
+/// pass (the second half counts only when the first was used whole).
+///
+/// A dedicated thread that blocks on a channel, not a pool: a work-stealing
+/// pool's idle workers spin after every job, and with slabs of about a
+/// millisecond that spinning took the core the weighting thread needed
+/// (measured: rayon::join here cost 25 % more CPU and no wall time).
+/// The thread ends when the parser is dropped.
+pub struct SlabParser {
+    plan: FastRow,
+    /// The helper thread is allowed (and has not failed).
+    parallel: bool,
+    helper: Option<Helper>,
+    bytes: Vec<u8>,
+    spare: Vec<SlabRow>,
+}
+
+struct Helper {
+    tx: Option<std::sync::mpsc::Sender<Job>>,
+    rx: std::sync::mpsc::Receiver<Done>,
+    handle: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Drop for Helper {
+    fn drop(&mut self) {
+        // closing the job channel ends the helper's loop
+        self.tx.take();
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
+    }
+}
+
+impl std::fmt::Debug for SlabParser {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SlabParser")
+            .field("helper", &self.helper.is_some())
+            .finish()
+    }
+}
+
+impl SlabParser {
+    /// A slab parser running `plan`; `parallel` allows the helper thread
+    /// (started at the first slab of at least [`PARALLEL_SLAB_BYTES`]).
+    pub fn new(plan: &FastRow, parallel: bool) -> SlabParser {
+        SlabParser {
+            plan: plan.clone(),
+            parallel,
+            helper: None,
+            bytes: Vec::new(),
+            spare: Vec::new(),
+        }
+    }
+
+    fn helper(&mut self) -> Option<&mut Helper> {
+        if self.helper.is_none() && self.parallel {
+            let (tx, jobs) = std::sync::mpsc::channel::<Job>();
+            let (done, rx) = std::sync::mpsc::channel::<Done>();
+            let plan = self.plan.clone();
+            let handle = std::thread::Builder::new()
+                .name("wbv-parse".into())
+                .spawn(move || {
+                    while let Ok((bytes, mut rows)) = jobs.recv() {
+                        rows.clear();
+                        let (used, lines) = plan.parse_lines(&bytes, 0, &mut rows);
+                        if done.send((bytes, rows, used, lines)).is_err() {
+                            break;
+                        }
+                    }
+                });
+            match handle {
+                Ok(h) => {
+                    self.helper = Some(Helper {
+                        tx: Some(tx),
+                        rx,
+                        handle: Some(h),
+                    })
+                }
+                // no thread to be had: parse on the caller's thread only
+                Err(_) => self.parallel = false,
+            }
+        }
+        self.helper.as_mut()
+    }
+
+    /// Parse the plain data lines at the start of `slab` (complete lines,
+    /// the first numbered `first_line`) into `out` with `fast`'s layout;
+    /// returns the bytes and lines used, as [`FastRow::parse_lines`].
+    pub fn parse(
+        &mut self,
+        fast: &FastRow,
+        slab: &[u8],
+        first_line: u64,
+        out: &mut Vec<SlabRow>,
+    ) -> (usize, u64) {
+        let split = if slab.len() >= PARALLEL_SLAB_BYTES {
+            memchr::memchr(b'\n', &slab[slab.len() / 2..])
+                .map(|k| slab.len() / 2 + k + 1)
+                .filter(|&s| s < slab.len())
+        } else {
+            None
+        };
+        let Some(split) = split else {
+            return fast.parse_lines(slab, first_line, out);
+        };
+        let mut bytes = std::mem::take(&mut self.bytes);
+        let spare = std::mem::take(&mut self.spare);
+        let Some(helper) = self.helper() else {
+            return fast.parse_lines(slab, first_line, out);
+        };
+        let (a, b) = slab.split_at(split);
+        bytes.clear();
+        bytes.extend_from_slice(b);
+        let sent = helper
+            .tx
+            .as_ref()
+            .is_some_and(|tx| tx.send((bytes, spare)).is_ok());
+        let (used_a, lines_a) = fast.parse_lines(a, first_line, out);
+        let back = if sent { helper.rx.recv().ok() } else { None };
+        let Some((bytes, spare, used_b, lines_b)) = back else {
+            // the helper is gone (it cannot panic on any input, but be safe):
+            // go on alone
+            self.helper = None;
+            self.parallel = false;
+            if used_a < a.len() {
+                return (used_a, lines_a);
+            }
+            let (u, l) = fast.parse_lines(b, first_line + lines_a, out);
+            return (used_a + u, lines_a + l);
+        };
+        let r = if used_a < a.len() {
+            (used_a, lines_a)
+        } else {
+            let base = first_line + lines_a;
+            out.extend(spare.iter().map(|&(l, t, v)| (l + base, t, v)));
+            (used_a + used_b, lines_a + lines_b)
+        };
+        self.bytes = bytes;
+        self.spare = spare;
+        r
     }
 }
 
@@ -540,5 +745,90 @@ mod tests {
         }
         assert!(!q.enabled());
         assert_eq!(q.parse(b"1"), None);
+    }
+
+    /// `t,z` rows, `n` of them from line 1, with `odd` lines put in.
+    fn slab(n: usize, odd: &[(usize, &str)]) -> Vec<u8> {
+        let mut s = String::new();
+        for i in 0..n {
+            if let Some((_, l)) = odd.iter().find(|(r, _)| *r == i) {
+                s.push_str(l);
+                s.push('\n');
+            }
+            s.push_str(&format!(
+                "{:.3},{:.5}\r\n",
+                i as f64 * 0.002,
+                (i % 97) as f64 * 0.0137 - 0.6
+            ));
+        }
+        s.into_bytes()
+    }
+
+    fn two_columns() -> FastRow {
+        FastRow {
+            roles: vec![Role::Time(1.0), Role::Axis(2, 1.0)],
+            ..plain()
+        }
+    }
+
+    #[test]
+    fn parse_lines_stops_where_the_line_by_line_path_must_take_over() {
+        let p = two_columns();
+        for (odd, stop_line) in [
+            ("# comment", 11),
+            ("   ", 11),
+            ("", 11),
+            ("0.5,1e-3", 11),
+            ("0.5,\"1\"", 11),
+        ] {
+            let s = slab(20, &[(10, odd)]);
+            let mut out = Vec::new();
+            let (used, lines) = p.parse_lines(&s, 1, &mut out);
+            assert_eq!((lines, out.len()), (10, 10), "{odd:?}");
+            assert_eq!(&s[used..used + odd.len()], odd.as_bytes());
+            assert_eq!(out.last().unwrap().0, stop_line - 1);
+            // CR stripped: the last value is the number, not declined
+            assert_eq!(out[3].2[2], -0.5589);
+        }
+        // a slab that is all data is used whole
+        let s = slab(20, &[]);
+        let mut out = Vec::new();
+        assert_eq!(p.parse_lines(&s, 7, &mut out), (s.len(), 20));
+        assert_eq!((out[0].0, out[19].0), (7, 26));
+    }
+
+    #[test]
+    fn two_halves_give_the_rows_of_one_pass() {
+        let p = two_columns();
+        let n = 6000; // about 100 KiB: above PARALLEL_SLAB_BYTES, so split
+        for odd in [None, Some(1000), Some(3001), Some(5999)] {
+            let odd: Vec<(usize, &str)> = odd.map(|r| (r, "# here")).into_iter().collect();
+            let s = slab(n, &odd);
+            assert!(s.len() >= PARALLEL_SLAB_BYTES);
+            let mut one = Vec::new();
+            let r1 = p.parse_lines(&s, 5, &mut one);
+            let mut sp = SlabParser::new(&p, true);
+            let mut two = Vec::new();
+            let r2 = sp.parse(&p, &s, 5, &mut two);
+            assert_eq!(r2, r1, "{odd:?}");
+            assert_eq!(two.len(), one.len());
+            for (a, b) in one.iter().zip(&two) {
+                assert_eq!(
+                    (a.0, a.1.to_bits(), a.2[2].to_bits()),
+                    (b.0, b.1.to_bits(), b.2[2].to_bits())
+                );
+            }
+            assert!(sp.helper.is_some(), "the helper thread ran");
+            // the helper is reused for the next slab
+            let mut again = Vec::new();
+            assert_eq!(sp.parse(&p, &s, 5, &mut again), r1);
+            assert_eq!(again.len(), one.len());
+        }
+        // negative control: no helper without permission
+        let mut sp = SlabParser::new(&p, false);
+        let s = slab(n, &[]);
+        let mut out = Vec::new();
+        assert_eq!(sp.parse(&p, &s, 1, &mut out), (s.len(), n as u64));
+        assert!(sp.helper.is_none());
     }
 }

@@ -30,7 +30,7 @@ impl LineReader {
     pub fn new(inner: Box<dyn Read + Send>) -> Self {
         LineReader {
             inner,
-            buf: vec![0; 1 << 18],
+            buf: vec![0; 1 << 20],
             start: 0,
             end: 0,
             eof: false,
@@ -41,6 +41,32 @@ impl LineReader {
     /// 1-based number of the line last returned.
     pub fn line_no(&self) -> u64 {
         self.line_no
+    }
+
+    /// Every complete line now buffered, as one slice that ends just after
+    /// a `\n`, with the number of its first line; `None` when the buffer
+    /// holds no complete line (then [`LineReader::next_line`] reads on).
+    /// Nothing is consumed: call [`LineReader::consume`] with what was used.
+    /// Lines keep their `\r` and may exceed [`MAX_LINE_BYTES`]; a caller
+    /// leaves such a line to `next_line`, which reports it.
+    pub fn buffered_lines(&self) -> Option<(u64, &[u8])> {
+        let data = &self.buf[self.start..self.end];
+        let last = memchr::memrchr(b'\n', data)?;
+        Some((self.line_no + 1, &data[..=last]))
+    }
+
+    /// Mark the first `bytes` of [`LineReader::buffered_lines`] (`lines`
+    /// whole lines) as read.
+    ///
+    /// # Panics
+    /// If `bytes` is more than is buffered (a contract break).
+    pub fn consume(&mut self, bytes: usize, lines: u64) {
+        assert!(
+            self.start + bytes <= self.end,
+            "LineReader::consume past the buffer"
+        );
+        self.start += bytes;
+        self.line_no += lines;
     }
 
     /// The next line with its 1-based number, or `None` at the end of the input.
