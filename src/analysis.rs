@@ -942,10 +942,13 @@ pub fn analyze_source(
     sink.finish(input)
 }
 
+/// Blocks circulating between the reader thread and the weighting thread.
+const IN_FLIGHT: usize = 4;
+
 /// [`analyze_source`] with the source read on its own thread (IIR method):
 /// parsing a CSV and weighting overlap, so the whole path runs at the speed of
 /// the slower of the two instead of their sum. Four blocks circulate between
-/// the threads; memory stays bounded. Same results as [`analyze_source`] to
+/// the threads ([`IN_FLIGHT`]); memory stays bounded. Same results as [`analyze_source`] to
 /// the bit (the same blocks reach the same sink in the same order).
 ///
 /// # Errors
@@ -962,9 +965,9 @@ pub fn analyze_source_threaded(
     let present = source.axes();
     let label = source.label();
     let mut sink = AnalysisSink::new(fs, present, opts)?;
-    let (full_tx, full_rx) = std::sync::mpsc::sync_channel::<Result<Block>>(4);
+    let (full_tx, full_rx) = std::sync::mpsc::sync_channel::<Result<Block>>(IN_FLIGHT);
     let (free_tx, free_rx) = std::sync::mpsc::channel::<Block>();
-    for _ in 0..4 {
+    for _ in 0..IN_FLIGHT {
         free_tx.send(Block::new(present)).expect("receiver alive");
     }
     std::thread::scope(|scope| {

@@ -6,7 +6,7 @@
 //! and located alike. Odd lines (exponents, quotes, NaN, empty cells,
 //! comments, blank lines, values beyond the bound) are placed after the
 //! look-ahead so the fused parser is running when it meets them.
-//! `RowParser::FusedParallel` (the default: the second half of every
+//! `RowParser::FusedParallel` (the second half of every
 //! buffered slab parsed on a helper thread) must give the same again, with
 //! the odd line in either half.
 

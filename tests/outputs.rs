@@ -1023,3 +1023,148 @@ fn fleet_plan_csv_and_table_match_the_json() {
         }
     }
 }
+
+/// Two machines (two tasks and one): the fleet as map jobs (`wbv fleet
+/// --task i`, through their JSON) and the reduce give the in-process run's
+/// operator days and summary; and each task re-run alone on its documented
+/// seed (`settings.seed + 100 x machine + task`, `Settings::seed`) gives the
+/// fleet's numbers, so a fleet task can be reproduced with `wbv compare`.
+#[test]
+fn fleet_map_reduce_and_task_seeds_reproduce_the_in_process_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = r#"
+[settings]
+seats = ["stock-foam", "qzs"]
+simulate_s = 20
+seed = 7
+[[machines]]
+name = "tractor"
+[[machines.tasks]]
+name = "track"
+hours = 3
+profile = "AG1"
+[[machines.tasks]]
+name = "field"
+hours = 4
+profile = "AG2"
+[[machines]]
+name = "loader"
+[[machines.tasks]]
+name = "yard"
+hours = 5
+profile = "AG2"
+[[operators]]
+name = "Ann"
+mass_kg = 58
+[[operators]]
+name = "Bob"
+mass_kg = 96
+machine = "loader"
+"#;
+    let f = Fleet::from_toml_str(text, &dir.path().join("f.toml"), dir.path()).unwrap();
+    let analysis = AnalysisOptions::default();
+    let whole = run_fleet(&f, &analysis, false, &|_, _| {}, None).unwrap();
+    // Ann drives both machines, Bob the loader
+    assert_eq!(whole.operators.len(), 3);
+
+    // map jobs through their JSON, handed to the reduce in reverse order
+    let jobs = wbv::fleet_batch::plan(&f);
+    assert_eq!(jobs.len(), 3);
+    let outcomes: Vec<Value> = (0..jobs.len())
+        .rev()
+        .map(|i| {
+            let o = wbv::fleet_batch::run_planned(&f, i, &analysis, None).unwrap();
+            serde_json::from_str(&serde_json::to_string(&o).unwrap()).unwrap()
+        })
+        .collect();
+    let (reduced, _json) =
+        wbv::fleet_batch::reduce_outcomes(&f, outcomes, analysis.limits, &|i| format!("job {i}"))
+            .unwrap();
+    let days = |r: &FleetResult| -> Vec<(String, String, String, u64, u64)> {
+        r.operators
+            .iter()
+            .flat_map(|o| {
+                o.options.iter().map(move |d| {
+                    (
+                        o.operator.clone(),
+                        o.machine.clone(),
+                        d.seat.clone(),
+                        d.a8.to_bits(),
+                        d.vdv.to_bits(),
+                    )
+                })
+            })
+            .collect()
+    };
+    assert_eq!(days(&reduced), days(&whole), "map + reduce = one run");
+    let summary = |r: &FleetResult| serde_json::to_value(&r.summary).unwrap();
+    assert_eq!(summary(&reduced), summary(&whole));
+
+    // each task alone, on its documented seed
+    let seats = f.seat_models().unwrap();
+    for (mi, ti, class, hours) in [
+        (0u64, 0u64, "AG1", 3.0),
+        (0, 1, "AG2", 4.0),
+        (1, 0, "AG2", 5.0),
+    ] {
+        let seed = 7 + 100 * mi + ti;
+        let mut src = wbv::fleet::SyntheticFloor::Profile(class)
+            .source(20.0, f.settings.rate_hz, seed)
+            .unwrap();
+        let task = &whole.machines[mi as usize].tasks[ti as usize];
+        // the masses of the operators who drive this machine
+        let masses = task.comparison.masses_kg.clone();
+        assert_eq!(masses.len(), if mi == 0 { 1 } else { 2 });
+        let opts = CompareOptions {
+            masses: masses.clone(),
+            analysis: AnalysisOptions {
+                exposure_s: hours * 3600.0,
+                ..AnalysisOptions::default()
+            },
+            ..CompareOptions::new(seats.clone())
+        };
+        let alone = compare_source(src.as_mut(), &opts, None).unwrap();
+        for s in ["stock-foam", "qzs"] {
+            for &m in &masses {
+                let (a, b) = (alone.get(s, m).unwrap(), task.comparison.get(s, m).unwrap());
+                assert_eq!(
+                    a.axes[&wbv::signal::Axis::Z].metrics.aw.to_bits(),
+                    b.axes[&wbv::signal::Axis::Z].metrics.aw.to_bits(),
+                    "machine {mi} task {ti} {s} {m} kg: seed {seed}"
+                );
+            }
+        }
+    }
+}
+
+/// `Fleet::validate`: a task needs exactly one of terrain, profile or log
+/// (or a stored result); two or none are refused, naming the task.
+#[test]
+fn a_fleet_task_with_two_floors_or_none_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let with = |floor: &str| {
+        format!(
+            "[settings]\nseats = [\"qzs\"]\n[[machines]]\nname = \"m\"\n[[machines.tasks]]\nname = \"t\"\nhours = 2\n{floor}\n[[operators]]\nname = \"A\"\nmass_kg = 70\n"
+        )
+    };
+    let check = |floor: &str| {
+        let text = with(floor);
+        Fleet::from_toml_str(&text, &dir.path().join("f.toml"), dir.path())
+            .and_then(|f| f.validate())
+    };
+    for two in [
+        "terrain = \"farm-track\"\nprofile = \"AG2\"",
+        "profile = \"AG2\"\nlog = \"x.csv\"",
+    ] {
+        let e = check(two).expect_err(two).to_string();
+        assert!(
+            e.contains("give exactly one of terrain, profile or log"),
+            "{two}: {e}"
+        );
+        assert!(e.contains("tasks[0]") && e.contains("`t`"), "{e}");
+    }
+    let e = check("").expect_err("no floor").to_string();
+    assert!(e.contains("give exactly one of"), "{e}");
+    // negative control: one floor is fine
+    check("profile = \"AG2\"").unwrap();
+}

@@ -1055,7 +1055,11 @@ impl Source for CsvSource {
                         continue;
                     }
                     let dt = t - tp;
-                    if ((dt - self.step) / self.step).abs() > JITTER_TOLERANCE {
+                    // a step well inside the tolerance passes without the
+                    // division (the exact test decides everything near the edge)
+                    let clearly_regular =
+                        (dt - self.step).abs() <= 0.99 * JITTER_TOLERANCE * self.step;
+                    if !clearly_regular && ((dt - self.step) / self.step).abs() > JITTER_TOLERANCE {
                         return Err(self
                             .parse_err(
                                 line,

@@ -35,14 +35,18 @@ pub const GIVE_UP_AFTER: u64 = 64;
 /// Which row parser a [`super::CsvSource`] uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum RowParser {
-    /// [`RowParser::Fused`] with the second half of every buffered slab of
-    /// lines parsed on a helper thread ([`SlabParser`]): same rows, same
-    /// errors, about half the reading thread's parsing time.
-    #[default]
-    FusedParallel,
     /// The fused parser for the common case, the general one for the rest
     /// (same rows, same errors), all on the reading thread.
+    #[default]
     Fused,
+    /// [`RowParser::Fused`] with the second half of every buffered slab of
+    /// lines parsed on a helper thread ([`SlabParser`]): same rows, same
+    /// errors. Reading alone runs 1.3x faster on 2 cores (2-hour 1 kHz
+    /// log, min of 5: 0.46 s against 0.62 s), but `wbv analyze` does not:
+    /// its weighting thread needs the second core, the whole path stayed
+    /// at 0.63-0.64 s and its CPU time rose 7-12 %, so it is not the
+    /// default; it pays where a core is idle.
+    FusedParallel,
     /// The general parser for every row (reference for tests and benchmarks).
     General,
 }
