@@ -324,3 +324,53 @@ fn block_size_invariance_and_no_offset() {
     assert!(d.seat_peak < 1e-9, "{}", d.seat_peak);
     assert_eq!(d.dz, 0.0);
 }
+
+/// The FFT reference pads the record with 10 s of zeros, so the response to
+/// a shock at the very end does not wrap round onto the start: on a record
+/// of exactly 2^14 samples (no padding from rounding up) the first second,
+/// before any shock, carries only the small step response to the removed
+/// mean, while the response to the final shock reaches tens of m/s^2.
+#[test]
+fn fft_reference_does_not_wrap_a_final_shock_onto_the_start() {
+    let fs = 500.0;
+    let n = 1 << 14;
+    let mut x = vec![0.0; n];
+    let tau = 0.05;
+    let start = n - (0.06 * fs) as usize;
+    for (k, v) in x[start..].iter_mut().enumerate() {
+        let t = k as f64 / fs;
+        if t < tau {
+            *v = 30.0 * (PI * t / tau).sin();
+        }
+    }
+    let a = spinal_response_fft(fs, &x);
+    assert_eq!(a.len(), n);
+    let peak = a[start..].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let head = a[..fs as usize].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(peak > 10.0, "the shock's response: {peak}");
+    assert!(
+        head < 0.02 * peak,
+        "start {head} vs shock {peak}: wrapped round"
+    );
+}
+
+/// `AnnexC::validate` bounds the exposure days per year to 1-366.
+#[test]
+fn annex_c_days_per_year_out_of_range_are_refused() {
+    for d in [0.0, -5.0, 367.0, 400.0, f64::NAN, f64::INFINITY] {
+        let c = AnnexC {
+            days_per_year: d,
+            ..AnnexC::default()
+        };
+        let e = c.validate().expect_err(&d.to_string()).to_string();
+        assert!(e.contains("days per year"), "{d}: {e}");
+    }
+    for d in [1.0, 120.0, 366.0] {
+        AnnexC {
+            days_per_year: d,
+            ..AnnexC::default()
+        }
+        .validate()
+        .unwrap();
+    }
+}
