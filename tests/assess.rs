@@ -615,6 +615,13 @@ fn report_formats_agree_and_render() {
         assert!(!html.contains(pat), "no network resources: {pat}");
     }
     assert!(html.contains("@page { size: A4"));
+    // every chart's labels and lines are on its figure
+    assert!(
+        html.matches("<svg ").count() >= 3,
+        "the report has its charts"
+    );
+    let off = common::svg_outside_view(&html);
+    assert!(off.is_empty(), "{off:#?}");
     // every cell of the CSV, HTML and PDF tables against the JSON
     assert_eq!(check_report_dir(&rep, "assess report"), j);
     // the text table: the same columns (CSV keys) and cells

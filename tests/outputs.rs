@@ -951,8 +951,12 @@ fn comparison_and_fleet_bar_charts_show_the_json_values() {
         let got = bars_read_back(&html, id, elv);
         check_bars(&format!("compare {id}"), got, &want, elv);
     }
+    let off = common::svg_outside_view(&html);
+    assert!(off.is_empty(), "comparison charts: {off:#?}");
     let f = fleet(Limits::default());
     let html = report::html::render_fleet_html(&f, "t").unwrap();
+    let off = common::svg_outside_view(&html);
+    assert!(off.is_empty(), "fleet charts: {off:#?}");
     let seats: Vec<String> = f.summary.iter().map(|s| s.seat.clone()).collect();
     for (i, (id, elv)) in report::html::FLEET_CHARTS
         .iter()

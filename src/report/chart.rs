@@ -486,6 +486,11 @@ mod tests {
             },
         };
         assert_eq!(p.at(10.0, 1.0), (60.0, 45.0));
+        // the corners, and values beyond the axes held 2 % outside them
+        assert_eq!(p.at(1.0, 0.0), (10.0, 70.0));
+        assert_eq!(p.at(100.0, 2.0), (110.0, 20.0));
+        assert_eq!(p.at(0.001, -5.0), (8.0, 71.0));
+        assert_eq!(p.at(1e9, 9.0), (112.0, 19.0));
         assert!((text_width("0.5", 10.0, false) - 13.9).abs() < 1e-4);
     }
 }

@@ -158,3 +158,51 @@ pub fn html_data_table(t: &str) -> (Vec<String>, Vec<Vec<String>>) {
         .collect();
     (keys, rows)
 }
+
+/// Every `<text>` anchor and `<polyline>` point of every inline SVG of
+/// `html` that lies outside its `viewBox` (as "figure n: what (x, y) outside
+/// W x H"); empty when every label and line is on its figure.
+pub fn svg_outside_view(html: &str) -> Vec<String> {
+    let num = |s: &str, key: &str| -> Option<f64> {
+        let i = s.find(key)? + key.len();
+        let e = s[i..].find('"')?;
+        s[i..i + e].parse().ok()
+    };
+    let mut out = Vec::new();
+    for (n, svg) in html.split("<svg ").skip(1).enumerate() {
+        let svg = &svg[..svg.find("</svg>").expect("</svg>")];
+        let vb = &svg[svg.find("viewBox=\"").expect("viewBox") + 9..];
+        let vb: Vec<f64> = vb[..vb.find('"').unwrap()]
+            .split(' ')
+            .map(|v| v.parse().unwrap())
+            .collect();
+        let (w, h) = (vb[2], vb[3]);
+        let inside =
+            |x: f64, y: f64| (-0.5..=w + 0.5).contains(&x) && (-0.5..=h + 0.5).contains(&y);
+        for t in svg.split("<text ").skip(1) {
+            let (x, y) = (num(t, "x=\"").unwrap(), num(t, "y=\"").unwrap());
+            if !inside(x, y) {
+                let label = &t[t.find('>').unwrap() + 1..t.find("</text>").unwrap()];
+                out.push(format!(
+                    "figure {n}: text `{label}` at ({x}, {y}) outside {w} x {h}"
+                ));
+            }
+        }
+        for l in svg.split("<polyline ").skip(1) {
+            let pts = &l[l.find("points=\"").unwrap() + 8..];
+            for p in pts[..pts.find('"').unwrap()]
+                .split(' ')
+                .filter(|p| !p.is_empty())
+            {
+                let (x, y) = p.split_once(',').unwrap();
+                let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
+                if !inside(x, y) {
+                    out.push(format!(
+                        "figure {n}: line point ({x}, {y}) outside {w} x {h}"
+                    ));
+                }
+            }
+        }
+    }
+    out
+}
