@@ -1172,3 +1172,126 @@ fn a_fleet_task_with_two_floors_or_none_is_refused() {
     // negative control: one floor is fine
     check("profile = \"AG2\"").unwrap();
 }
+
+/// The report directory's `spectra.csv` and `running_rms.csv`: one row per
+/// z band / per second of the floor and of every seat x mass, every value
+/// the JSON's (`axes.z.spectrum.bands`, `axes.z.running_rms_1s`).
+#[test]
+fn report_spectra_and_running_rms_csv_match_the_json() {
+    let mut opts = CompareOptions::new(vec![
+        SeatModel::preset("stock-foam").unwrap(),
+        SeatModel::preset("qzs").unwrap(),
+    ]);
+    opts.masses = vec![60.0, 95.0];
+    opts.analysis.spectrum = true;
+    opts.analysis.history = true;
+    let c = compare_source(lab_floor().as_mut(), &opts, None).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    report::html::write_report(dir.path(), &c, "t").unwrap();
+    let read = |name: &str| parse_csv(&std::fs::read_to_string(dir.path().join(name)).unwrap());
+    // the signals in order: the floor, then every result
+    let mut signals = vec![(
+        "floor z".to_string(),
+        String::new(),
+        c.floor.axis(wbv::signal::Axis::Z).unwrap(),
+    )];
+    for r in &c.results {
+        signals.push((
+            r.seat.clone(),
+            r.mass_kg.to_string(),
+            &r.axes[&wbv::signal::Axis::Z],
+        ));
+    }
+    assert_eq!(signals.len(), 5);
+
+    let (h, rows) = read("spectra.csv");
+    assert_eq!(
+        h,
+        [
+            "signal",
+            "mass_kg",
+            "band_hz",
+            "exact_hz",
+            "rms",
+            "weighted_rms"
+        ]
+    );
+    let mut want = Vec::new();
+    for (name, m, z) in &signals {
+        for b in &z.spectrum.as_ref().expect("spectrum asked for").bands {
+            want.push(vec![
+                name.clone(),
+                m.clone(),
+                b.nominal_hz.to_string(),
+                b.exact_hz.to_string(),
+                b.rms.to_string(),
+                b.weighted_rms.to_string(),
+            ]);
+        }
+    }
+    assert!(want.len() > 5 * 20, "bands of five signals");
+    assert_eq!(rows, want, "spectra.csv");
+
+    let (h, rows) = read("running_rms.csv");
+    assert_eq!(h, ["signal", "mass_kg", "time_s", "running_rms_1s"]);
+    let mut want = Vec::new();
+    for (name, m, z) in &signals {
+        let hist = z.running_rms_1s.as_ref().expect("history asked for");
+        assert!(hist.len() >= 59, "one value per second of 60 s");
+        for (i, v) in hist.iter().enumerate() {
+            want.push(vec![
+                name.clone(),
+                m.clone(),
+                (i + 1).to_string(),
+                v.to_string(),
+            ]);
+        }
+    }
+    assert_eq!(rows, want, "running_rms.csv");
+}
+
+/// The plain-language findings (HTML report, `wbv demo`) state each
+/// option's figures as the comparison holds them, and the end-stop sentence
+/// its count with the right noun, flagged or not.
+#[test]
+fn findings_state_each_options_figures() {
+    let mut c = comparison_on(lab_floor(), Limits::default(), false);
+    let lines = report::findings(&c);
+    assert_eq!(lines.len(), 2 + c.options.len(), "{lines:#?}");
+    let f = &c.floor.exposure;
+    assert!(lines[0].contains(&format!(
+        "over {:.1} h is {:.2} m/s²",
+        f.exposure_time_h, f.a8
+    )));
+    for o in &c.options {
+        let l = lines
+            .iter()
+            .find(|l| l.starts_with(&format!("{} (rank {}):", o.seat, o.rank)))
+            .unwrap_or_else(|| panic!("{} rank {}: {lines:#?}", o.seat, o.rank));
+        for part in [
+            format!("A(8) {:.2}–{:.2} m/s²", o.a8_range[0], o.a8_range[1]),
+            format!(
+                "SEAT {:.2}–{:.2}",
+                o.seat_factor_range[0], o.seat_factor_range[1]
+            ),
+            format!("{} of {} masses at or above", o.at_or_above_eav, o.masses),
+        ] {
+            assert!(l.contains(&part), "`{part}` in {l}");
+        }
+    }
+    assert!(lines.last().unwrap().starts_with("Ranking rule: "));
+    let o = &mut c.options[0];
+    o.endstop_impacts = 1;
+    o.endstop_flag = false;
+    o.worst_mass_kg = Some(60.0);
+    let l = &report::findings(&c)[1];
+    assert!(l.contains("occasionally (1 impact over the masses"), "{l}");
+    c.options[0].endstop_impacts = 7;
+    c.options[0].endstop_flag = true;
+    let l = &report::findings(&c)[1];
+    assert!(l.contains("repeatedly (7 impacts over the masses"), "{l}");
+    assert!(
+        l.contains("Flagged: ranked after every option without this."),
+        "{l}"
+    );
+}
