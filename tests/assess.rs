@@ -850,3 +850,126 @@ fn typed_in_magnitudes_and_quick_reports() {
         &["--report uses the standard health evaluation"],
     );
 }
+
+/// The PDF's layout, read back through poppler (`pdftotext -bbox`, fails
+/// under CI without it) and from its content streams: every word inside
+/// the page's margins, every bullet's text on the bullet's baseline, every
+/// fill and stroke colour a valid PDF colour (components 0-1).
+#[test]
+fn pdf_words_stay_in_the_margins_and_colours_are_valid() {
+    let dir = tempfile::tempdir().unwrap();
+    let rep = dir.path().join("rep");
+    let out = wbv(&["assess", EXAMPLE, "--report", rep.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let pdf = std::fs::read(rep.join("report.pdf")).unwrap();
+    // colours: `r g b rg` / `RG` operands in 0..=1 (content streams are not compressed)
+    let text = String::from_utf8_lossy(&pdf);
+    let mut colours = 0;
+    let toks: Vec<&str> = text.split_ascii_whitespace().collect();
+    for (i, t) in toks.iter().enumerate() {
+        if (*t == "rg" || *t == "RG") && i >= 3 {
+            let c: Vec<f64> = toks[i - 3..i]
+                .iter()
+                .filter_map(|v| v.parse().ok())
+                .collect();
+            if c.len() == 3 {
+                colours += 1;
+                assert!(
+                    c.iter().all(|v| (0.0..=1.0).contains(v)),
+                    "colour {c:?} {t}"
+                );
+            }
+        }
+    }
+    assert!(colours > 50, "only {colours} colours found");
+    let Some(()) = tool_or_skip("pdftotext", "poppler-utils", "pdf layout") else {
+        return;
+    };
+    let out = Command::new("pdftotext")
+        .arg("-bbox")
+        .arg(rep.join("report.pdf"))
+        .arg("-")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "pdftotext -bbox");
+    let xml = String::from_utf8_lossy(&out.stdout);
+    let attr = |w: &str, k: &str| -> f64 {
+        let i = w.find(k).unwrap() + k.len();
+        w[i..i + w[i..].find('"').unwrap()].parse().unwrap()
+    };
+    let mut words = Vec::new();
+    for (p, page) in xml.split("<page ").skip(1).enumerate() {
+        let (pw, ph) = (attr(page, "width=\""), attr(page, "height=\""));
+        for w in page.split("<word ").skip(1) {
+            let b = [
+                attr(w, "xMin=\""),
+                attr(w, "yMin=\""),
+                attr(w, "xMax=\""),
+                attr(w, "yMax=\""),
+            ];
+            let s = &w[w.find('>').unwrap() + 1..w.find("</word>").unwrap()];
+            // 45 pt margins left and right (src/report/pdf.rs LEFT, RIGHT)
+            assert!(
+                b[0] >= 45.0 - 0.5 && b[2] <= pw - 45.0 + 0.5 && b[1] >= 0.0 && b[3] <= ph,
+                "page {}: word `{s}` at {b:?} outside the margins of {pw} x {ph}",
+                p + 1
+            );
+            words.push((p, b, s.to_string()));
+        }
+    }
+    assert!(words.len() > 500, "{} words", words.len());
+    let mut bullets = 0;
+    for (p, b, s) in &words {
+        if s != "•" {
+            continue;
+        }
+        bullets += 1;
+        let follows = words.iter().any(|(q, c, _)| {
+            q == p && c[0] > b[2] && c[0] < b[2] + 15.0 && (c[3] - b[3]).abs() < 0.5
+        });
+        assert!(
+            follows,
+            "page {}: the text of the bullet at {b:?} is off its line",
+            p + 1
+        );
+    }
+    assert!(bullets >= 5, "{bullets} bullets");
+
+    // each caption sits under its own chart: the last chart title before
+    // the caption (text order) is that chart's
+    let out = Command::new("pdftotext")
+        .arg("-raw")
+        .arg(rep.join("report.pdf"))
+        .arg("-")
+        .output()
+        .unwrap();
+    let raw = String::from_utf8_lossy(&out.stdout);
+    let titles = [
+        "Daily exposure with its uncertainty",
+        "Partial exposures stacked per axis",
+        "Running r.m.s., ",
+        "Weighted 1/3-octave spectra, ",
+    ];
+    let mut captions = 0;
+    for (caption, title) in [
+        ("Bars: the day's A(8) and VDV", titles[0]),
+        ("Each operation's exposure points per axis", titles[1]),
+        ("Running r.m.s. (linear, 1 s) of each axis", titles[2]),
+    ] {
+        for (at, _) in raw.match_indices(caption) {
+            captions += 1;
+            let before = &raw[..at];
+            let last = titles
+                .iter()
+                .filter_map(|t| before.rfind(t).map(|i| (i, *t)))
+                .max()
+                .map(|x| x.1);
+            assert_eq!(last, Some(title), "the chart above `{caption}`");
+        }
+    }
+    assert!(captions >= 3, "{captions} captions");
+}

@@ -184,6 +184,37 @@ fn msdv_and_comfort_flags() {
         m["msdv_exposure"].as_f64().unwrap() / 3.0,
         1e-12
     ));
+    // the CSV's z row carries the JSON's MSDV values (full precision)
+    let out = wbv(&[
+        "analyze",
+        &path,
+        "--msdv",
+        "--exposure-time",
+        "2h",
+        "--format",
+        "csv",
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut r = csv::Reader::from_reader(text.as_bytes());
+    let head: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    let rows: Vec<Vec<String>> = r
+        .records()
+        .map(|x| x.unwrap().iter().map(String::from).collect())
+        .collect();
+    let col = |k: &str| {
+        head.iter()
+            .position(|h| h == k)
+            .unwrap_or_else(|| panic!("{k} in {head:?}"))
+    };
+    let z_row = rows
+        .iter()
+        .find(|row| row[col("axis")] == "z")
+        .expect("a z row");
+    for k in ["msdv", "msdv_exposure", "illness_percent"] {
+        let v: f64 = z_row[col(k)].parse().unwrap();
+        assert_eq!(v, m[k].as_f64().unwrap(), "CSV {k}");
+    }
     let c = &j["comfort"];
     let aw = j["axes"]["z"]["aw"].as_f64().unwrap();
     assert!(close(c["overall"].as_f64().unwrap(), aw, 1e-12));
