@@ -22,7 +22,7 @@
 //! most a partial scan of a few lines.
 
 use super::layout::{Delimiter, Layout};
-use super::lines::{MAX_LINE_BYTES, POW10};
+use super::lines::{clinger, MAX_LINE_BYTES, POW10};
 use super::time::TimeFormat;
 
 /// Slabs at least this long are parsed in two halves at once
@@ -394,9 +394,7 @@ impl FastRow {
                 return None;
             }
         }
-        // m / 10^k >= 0, so setting the sign bit is exactly -v (also -0.0)
-        let v = m as f64 / POW10[frac];
-        Some((f64::from_bits(v.to_bits() | (u64::from(neg) << 63)), j))
+        Some((clinger(m, frac, neg), j))
     }
 
     /// [`FastRow::number`] digit by digit (any length up to 18 digits).
@@ -444,8 +442,7 @@ impl FastRow {
                 return None;
             }
         }
-        let v = m as f64 / POW10[frac];
-        Some((if neg { -v } else { v }, i))
+        Some((clinger(m, frac, neg), i))
     }
 }
 

@@ -269,10 +269,25 @@ pub fn parse_f64(s: &[u8], decimal_comma: bool) -> Option<f64> {
         return None;
     }
     if m < (1u64 << 53) && frac < POW10.len() {
-        let v = m as f64 / POW10[frac];
-        return Some(if neg { -v } else { v });
+        return Some(clinger(m, frac, neg));
     }
     slow(s, decimal_comma)
+}
+
+/// `±m / 10^frac` for a mantissa `m < 2^53` and `frac < 23` (Clinger 1990's
+/// fast path: one correctly rounded IEEE division of two exact values, so
+/// the correctly rounded decimal value). The one conversion step of the
+/// general parser and the fused one ([`super::fast`]), so both give the
+/// same bits. The sign is set on the bit (the quotient is >= 0, so this is
+/// exactly `-v`, also for -0), without a branch on it.
+///
+/// # Panics
+/// If `frac` is 23 or more (callers check).
+#[inline(always)]
+pub(crate) fn clinger(m: u64, frac: usize, neg: bool) -> f64 {
+    debug_assert!(m < (1u64 << 53));
+    let v = m as f64 / POW10[frac];
+    f64::from_bits(v.to_bits() | (u64::from(neg) << 63))
 }
 
 fn slow(s: &[u8], decimal_comma: bool) -> Option<f64> {
