@@ -1136,6 +1136,17 @@ machine = "loader"
                     b.axes[&wbv::signal::Axis::Z].metrics.aw.to_bits(),
                     "machine {mi} task {ti} {s} {m} kg: seed {seed}"
                 );
+                // the task's own hours set its exposure figures
+                assert_eq!(b.analysis.exposure.exposure_time_h, hours);
+                assert_eq!(
+                    (a.a8.to_bits(), a.vdv.to_bits()),
+                    (b.a8.to_bits(), b.vdv.to_bits())
+                );
+                // the seat-top record is named after floor, seat and mass
+                assert_eq!(
+                    b.analysis.input.path,
+                    format!("{} through {s} ({m} kg)", task.comparison.floor.input.path)
+                );
             }
         }
     }
