@@ -886,6 +886,33 @@ fn pdf_words_stay_in_the_margins_and_colours_are_valid() {
         }
     }
     assert!(colours > 50, "only {colours} colours found");
+    // every text starts inside the margins, also text a viewer would clip
+    // (poppler's bounding boxes below only see what is on the page):
+    // `a b c d x y Tm` operands
+    let mut starts = 0;
+    for (i, t) in toks.iter().enumerate() {
+        if *t == "Tm" && i >= 6 {
+            let m: Vec<f64> = toks[i - 6..i]
+                .iter()
+                .filter_map(|v| v.parse().ok())
+                .collect();
+            if m.len() == 6 {
+                starts += 1;
+                let (x, y) = (m[4], m[5]);
+                let horizontal = m[0] == 1.0;
+                assert!(
+                    (0.0..=841.89).contains(&y)
+                        && if horizontal {
+                            (45.0 - 0.5..=595.28 - 45.0 + 0.5).contains(&x)
+                        } else {
+                            (0.0..=595.28).contains(&x)
+                        },
+                    "text matrix {m:?}: starts outside the margins"
+                );
+            }
+        }
+    }
+    assert!(starts > 500, "only {starts} text positions found");
     let Some(()) = tool_or_skip("pdftotext", "poppler-utils", "pdf layout") else {
         return;
     };
