@@ -41,7 +41,7 @@ pub enum RowParser {
     Fused,
     /// [`RowParser::Fused`] with the second half of every buffered slab of
     /// lines parsed on a helper thread ([`SlabParser`]): same rows, same
-    /// errors. Reading alone runs 1.3x faster on 2 cores (2-hour 1 kHz
+    /// errors. Reading alone runs 1.35x faster on 2 cores (2-hour 1 kHz
     /// log, min of 5: 0.46 s against 0.62 s), but `wbv analyze` does not:
     /// its weighting thread needs the second core, the whole path stayed
     /// at 0.63-0.64 s and its CPU time rose 7-12 %, so it is not the
