@@ -854,7 +854,7 @@ impl CsvSource {
         let slabs = self
             .slabs
             .get_or_insert_with(|| SlabParser::new(fast, parallel));
-        let (used, lines) = slabs.parse(fast, slab, first, &mut self.bulk);
+        let (used, lines) = slabs.parse(slab, first, &mut self.bulk);
         fast.count_accepted(lines);
         self.rows += lines;
         self.lines.consume(used, lines);

@@ -542,15 +542,9 @@ impl SlabParser {
     }
 
     /// Parse the plain data lines at the start of `slab` (complete lines,
-    /// the first numbered `first_line`) into `out` with `fast`'s layout;
+    /// the first numbered `first_line`) into `out` with the parser's plan;
     /// returns the bytes and lines used, as [`FastRow::parse_lines`].
-    pub fn parse(
-        &mut self,
-        fast: &FastRow,
-        slab: &[u8],
-        first_line: u64,
-        out: &mut Vec<SlabRow>,
-    ) -> (usize, u64) {
+    pub fn parse(&mut self, slab: &[u8], first_line: u64, out: &mut Vec<SlabRow>) -> (usize, u64) {
         let split = if slab.len() >= PARALLEL_SLAB_BYTES {
             memchr::memchr(b'\n', &slab[slab.len() / 2..])
                 .map(|k| slab.len() / 2 + k + 1)
@@ -558,43 +552,50 @@ impl SlabParser {
         } else {
             None
         };
-        let Some(split) = split else {
-            return fast.parse_lines(slab, first_line, out);
-        };
-        let mut bytes = std::mem::take(&mut self.bytes);
-        let spare = std::mem::take(&mut self.spare);
-        let Some(helper) = self.helper() else {
-            return fast.parse_lines(slab, first_line, out);
+        // starts the helper thread at the first slab that is split
+        if split.is_some() {
+            self.helper();
+        }
+        let SlabParser {
+            plan,
+            parallel,
+            helper,
+            bytes,
+            spare,
+        } = self;
+        let (Some(split), Some(h)) = (split, helper.as_mut()) else {
+            return plan.parse_lines(slab, first_line, out);
         };
         let (a, b) = slab.split_at(split);
-        bytes.clear();
-        bytes.extend_from_slice(b);
-        let sent = helper
-            .tx
-            .as_ref()
-            .is_some_and(|tx| tx.send((bytes, spare)).is_ok());
-        let (used_a, lines_a) = fast.parse_lines(a, first_line, out);
-        let back = if sent { helper.rx.recv().ok() } else { None };
-        let Some((bytes, spare, used_b, lines_b)) = back else {
+        let mut job = std::mem::take(bytes);
+        job.clear();
+        job.extend_from_slice(b);
+        let sent =
+            h.tx.as_ref()
+                .is_some_and(|tx| tx.send((job, std::mem::take(spare))).is_ok());
+        let (used_a, lines_a) = plan.parse_lines(a, first_line, out);
+        let back = if sent { h.rx.recv().ok() } else { None };
+        let Some((job, rows_b, used_b, lines_b)) = back else {
             // the helper is gone (it cannot panic on any input, but be safe):
             // go on alone
-            self.helper = None;
-            self.parallel = false;
+            *helper = None;
+            *parallel = false;
             if used_a < a.len() {
                 return (used_a, lines_a);
             }
-            let (u, l) = fast.parse_lines(b, first_line + lines_a, out);
+            let (u, l) = plan.parse_lines(b, first_line + lines_a, out);
             return (used_a + u, lines_a + l);
         };
         let r = if used_a < a.len() {
             (used_a, lines_a)
         } else {
             let base = first_line + lines_a;
-            out.extend(spare.iter().map(|&(l, t, v)| (l + base, t, v)));
+            out.extend(rows_b.iter().map(|&(l, t, v)| (l + base, t, v)));
             (used_a + used_b, lines_a + lines_b)
         };
-        self.bytes = bytes;
-        self.spare = spare;
+        // the buffers go back for the next slab
+        *bytes = job;
+        *spare = rows_b;
         r
     }
 }
@@ -810,7 +811,7 @@ mod tests {
             let r1 = p.parse_lines(&s, 5, &mut one);
             let mut sp = SlabParser::new(&p, true);
             let mut two = Vec::new();
-            let r2 = sp.parse(&p, &s, 5, &mut two);
+            let r2 = sp.parse(&s, 5, &mut two);
             assert_eq!(r2, r1, "{odd:?}");
             assert_eq!(two.len(), one.len());
             for (a, b) in one.iter().zip(&two) {
@@ -822,14 +823,14 @@ mod tests {
             assert!(sp.helper.is_some(), "the helper thread ran");
             // the helper is reused for the next slab
             let mut again = Vec::new();
-            assert_eq!(sp.parse(&p, &s, 5, &mut again), r1);
+            assert_eq!(sp.parse(&s, 5, &mut again), r1);
             assert_eq!(again.len(), one.len());
         }
         // negative control: no helper without permission
         let mut sp = SlabParser::new(&p, false);
         let s = slab(n, &[]);
         let mut out = Vec::new();
-        assert_eq!(sp.parse(&p, &s, 1, &mut out), (s.len(), n as u64));
+        assert_eq!(sp.parse(&s, 1, &mut out), (s.len(), n as u64));
         assert!(sp.helper.is_none());
     }
 }
