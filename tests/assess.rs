@@ -542,6 +542,19 @@ fn parse_text_tables(text: &str) -> Vec<(String, Vec<String>, Vec<Vec<String>>)>
 /// Every table of a report directory, in every format, against its
 /// `assessment.json`: the CSV files exactly, the HTML tables and (with
 /// poppler) the PDF's rows to the decimals shown. Returns the JSON.
+/// The text of `pdf` through poppler's `pdftotext` (`mode`: `-raw`,
+/// `-bbox`, or none for the reading-order layout).
+fn pdftotext(pdf: &Path, mode: Option<&str>) -> String {
+    let out = Command::new("pdftotext")
+        .args(mode)
+        .arg(pdf)
+        .arg("-")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "pdftotext {mode:?} {}", pdf.display());
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
 fn check_report_dir(rep: &Path, what: &str) -> Value {
     let j: Value =
         serde_json::from_str(&std::fs::read_to_string(rep.join("assessment.json")).unwrap())
@@ -549,15 +562,8 @@ fn check_report_dir(rep: &Path, what: &str) -> Value {
     let html = std::fs::read_to_string(rep.join("report.html")).unwrap();
     let pdf_text = tool_or_skip("pdftotext", "poppler-utils", what).map(|()| {
         // content-stream order: each row's cells follow one another
-        let out = Command::new("pdftotext")
-            .arg("-raw")
-            .arg(rep.join("report.pdf"))
-            .arg("-")
-            .output()
-            .unwrap();
-        assert!(out.status.success(), "pdftotext");
         // whitespace left out: a long word (a path) may break across lines
-        String::from_utf8_lossy(&out.stdout).replace(char::is_whitespace, "")
+        pdftotext(&rep.join("report.pdf"), Some("-raw")).replace(char::is_whitespace, "")
     });
     for id in TABLES {
         let json = json_rows(&j, id);
@@ -678,13 +684,7 @@ fn report_formats_agree_and_render() {
             .file_name()
             .to_string_lossy()
             .starts_with("page")));
-        let out = Command::new("pdftotext")
-            .arg(&pdf)
-            .arg("-")
-            .output()
-            .unwrap();
-        assert!(out.status.success());
-        let text = String::from_utf8_lossy(&out.stdout);
+        let text = pdftotext(&pdf, None);
         let flat: String = text.split_whitespace().collect::<Vec<_>>().join(" ");
         let a8 = format!("{:.3}", j["daily"]["a8"].as_f64().unwrap());
         let vdv = format!("{:.2}", j["daily"]["vdv"].as_f64().unwrap());
@@ -916,14 +916,7 @@ fn pdf_words_stay_in_the_margins_and_colours_are_valid() {
     let Some(()) = tool_or_skip("pdftotext", "poppler-utils", "pdf layout") else {
         return;
     };
-    let out = Command::new("pdftotext")
-        .arg("-bbox")
-        .arg(rep.join("report.pdf"))
-        .arg("-")
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "pdftotext -bbox");
-    let xml = String::from_utf8_lossy(&out.stdout);
+    let xml = pdftotext(&rep.join("report.pdf"), Some("-bbox"));
     let attr = |w: &str, k: &str| -> f64 {
         let i = w.find(k).unwrap() + k.len();
         w[i..i + w[i..].find('"').unwrap()].parse().unwrap()
@@ -968,13 +961,7 @@ fn pdf_words_stay_in_the_margins_and_colours_are_valid() {
 
     // each caption sits under its own chart: the last chart title before
     // the caption (text order) is that chart's
-    let out = Command::new("pdftotext")
-        .arg("-raw")
-        .arg(rep.join("report.pdf"))
-        .arg("-")
-        .output()
-        .unwrap();
-    let raw = String::from_utf8_lossy(&out.stdout);
+    let raw = pdftotext(&rep.join("report.pdf"), Some("-raw"));
     let titles = [
         "Daily exposure with its uncertainty",
         "Partial exposures stacked per axis",

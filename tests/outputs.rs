@@ -1215,6 +1215,9 @@ fn report_spectra_and_running_rms_csv_match_the_json() {
     }
     assert_eq!(signals.len(), 5);
 
+    // each row: the signal, its mass, then numbers read back as f64 and
+    // compared with the JSON's values exactly (full precision)
+    let num = |c: &str| -> f64 { c.parse().unwrap_or_else(|_| panic!("number `{c}`")) };
     let (h, rows) = read("spectra.csv");
     assert_eq!(
         h,
@@ -1230,18 +1233,16 @@ fn report_spectra_and_running_rms_csv_match_the_json() {
     let mut want = Vec::new();
     for (name, m, z) in &signals {
         for b in &z.spectrum.as_ref().expect("spectrum asked for").bands {
-            want.push(vec![
-                name.clone(),
-                m.clone(),
-                b.nominal_hz.to_string(),
-                b.exact_hz.to_string(),
-                b.rms.to_string(),
-                b.weighted_rms.to_string(),
-            ]);
+            want.push((name, m, [b.nominal_hz, b.exact_hz, b.rms, b.weighted_rms]));
         }
     }
     assert!(want.len() > 5 * 20, "bands of five signals");
-    assert_eq!(rows, want, "spectra.csv");
+    assert_eq!(rows.len(), want.len(), "spectra.csv rows");
+    for (row, (name, m, v)) in rows.iter().zip(&want) {
+        assert_eq!((&row[0], &row[1]), (*name, *m), "spectra.csv signal");
+        let got: Vec<f64> = row[2..].iter().map(|c| num(c)).collect();
+        assert_eq!(got, v, "spectra.csv {name} {m}");
+    }
 
     let (h, rows) = read("running_rms.csv");
     assert_eq!(h, ["signal", "mass_kg", "time_s", "running_rms_1s"]);
@@ -1249,16 +1250,18 @@ fn report_spectra_and_running_rms_csv_match_the_json() {
     for (name, m, z) in &signals {
         let hist = z.running_rms_1s.as_ref().expect("history asked for");
         assert!(hist.len() >= 59, "one value per second of 60 s");
-        for (i, v) in hist.iter().enumerate() {
-            want.push(vec![
-                name.clone(),
-                m.clone(),
-                (i + 1).to_string(),
-                v.to_string(),
-            ]);
+        for (i, &v) in hist.iter().enumerate() {
+            want.push((name, m, (i + 1) as f64, v));
         }
     }
-    assert_eq!(rows, want, "running_rms.csv");
+    assert_eq!(rows.len(), want.len(), "running_rms.csv rows");
+    for (row, (name, m, t, v)) in rows.iter().zip(&want) {
+        assert_eq!((&row[0], &row[1]), (*name, *m), "running_rms.csv signal");
+        assert_eq!(num(&row[2]), *t, "running_rms.csv time of {name} {m}");
+        // stored as f32 in the JSON: the cell reads back to the same f32
+        let cell: f32 = row[3].parse().unwrap();
+        assert_eq!(cell, *v, "running_rms.csv {name} {m} at {t} s");
+    }
 }
 
 /// The plain-language findings (HTML report, `wbv demo`) state each
