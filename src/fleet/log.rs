@@ -251,6 +251,11 @@ mod tests {
         assert_eq!(o.axes[2], Some("4".parse().unwrap()));
         assert_eq!(o.delimiter, Some(Delimiter::Whitespace));
         assert!(o.resample);
+        let o = parse("log = { path = \"b.txt\", max_accel_m_s2 = 300 }")
+            .unwrap()
+            .csv_options(None)
+            .unwrap();
+        assert_eq!(o.max_accel_m_s2, Some(300.0));
         // the plain path keeps the older log_rate_hz
         let o = parse("log = \"a.csv\"")
             .unwrap()
@@ -267,6 +272,11 @@ mod tests {
         assert!(e.contains("1-based"), "{e}");
         let e = parse("log = { rate_hz = 5 }").unwrap_err();
         assert!(e.contains("missing field `path`"), "{e}");
+        let e = parse("log = { path = \"b.txt\", x = true }").unwrap_err();
+        assert!(
+            e.contains("a column name") && e.contains("1-based index"),
+            "{e}"
+        );
         let e = parse("log = 3").unwrap_err();
         assert!(e.contains("a log path or a table"), "{e}");
         for (t, want) in [
@@ -274,6 +284,7 @@ mod tests {
             ("delimiter = \"#\"", "`delimiter`: unknown delimiter"),
             ("time_units = \"h\"", "`time_units`"),
             ("rate_hz = -1", "`rate_hz` must be"),
+            ("rate_hz = 0", "`rate_hz` must be"),
             ("no_time = true", "`no_time = true` needs `rate_hz`"),
             ("max_accel_m_s2 = 0", "`max_accel_m_s2`"),
         ] {
