@@ -468,6 +468,9 @@ pub struct SlabParser {
     plan: FastRow,
     /// The helper thread is allowed (and has not failed).
     parallel: bool,
+    /// The last slab parsed on this thread alone, or the first half of the
+    /// last split one, stopped before its end (see [`SlabParser::parse`]).
+    stopped_early: bool,
     helper: Option<Helper>,
     bytes: Vec<u8>,
     spare: Vec<SlabRow>,
@@ -507,6 +510,7 @@ impl SlabParser {
             helper: None,
             bytes: Vec::new(),
             spare: Vec::new(),
+            stopped_early: false,
         }
     }
 
@@ -552,6 +556,11 @@ impl SlabParser {
         } else {
             None
         };
+        // after a split whose first half stopped early (the second half's
+        // rows were thrown away), slabs go whole on this thread until one is
+        // used to its end: odd lines every few rows would otherwise cost
+        // half a slab of wasted parsing each
+        let split = split.filter(|_| !self.stopped_early);
         // starts the helper thread at the first slab that is split
         if split.is_some() {
             self.helper();
@@ -562,9 +571,12 @@ impl SlabParser {
             helper,
             bytes,
             spare,
+            stopped_early,
         } = self;
         let (Some(split), Some(h)) = (split, helper.as_mut()) else {
-            return plan.parse_lines(slab, first_line, out);
+            let r = plan.parse_lines(slab, first_line, out);
+            *stopped_early = r.0 < slab.len();
+            return r;
         };
         let (a, b) = slab.split_at(split);
         let mut job = std::mem::take(bytes);
@@ -586,7 +598,8 @@ impl SlabParser {
             let (u, l) = plan.parse_lines(b, first_line + lines_a, out);
             return (used_a + u, lines_a + l);
         };
-        let r = if used_a < a.len() {
+        *stopped_early = used_a < a.len();
+        let r = if *stopped_early {
             (used_a, lines_a)
         } else {
             let base = first_line + lines_a;
@@ -821,10 +834,18 @@ mod tests {
                 );
             }
             assert!(sp.helper.is_some(), "the helper thread ran");
-            // the helper is reused for the next slab
+            // a first half not used to its end (its second half thrown
+            // away): the next slab is not split
+            let split = s.len() / 2 + memchr::memchr(b'\n', &s[s.len() / 2..]).unwrap() + 1;
+            assert_eq!(sp.stopped_early, r1.0 < split, "{odd:?}");
             let mut again = Vec::new();
             assert_eq!(sp.parse(&s, 5, &mut again), r1);
             assert_eq!(again.len(), one.len());
+            // a whole slab (on one thread or two) lets splitting resume
+            let whole = slab(n, &[]);
+            let mut rest = Vec::new();
+            assert_eq!(sp.parse(&whole, 1, &mut rest), (whole.len(), n as u64));
+            assert!(!sp.stopped_early);
         }
         // negative control: no helper without permission
         let mut sp = SlabParser::new(&p, false);
