@@ -240,7 +240,7 @@ impl FastRow {
                 None | Some(&b'#') => break,
                 Some(_) => {}
             }
-            let Some((t, v)) = self.parse_line(line) else {
+            let Some((t, v)) = self.parse_line_in(&slab[pos..], line.len()) else {
                 break;
             };
             out.push((line_no, t, v));
@@ -248,6 +248,96 @@ impl FastRow {
             pos += k + 1;
         }
         (pos, line_no - first_line)
+    }
+
+    /// [`FastRow::parse_line`] of the first `n` bytes of `buf`: the
+    /// straight-line path ([`FastRow::parse_lean`]) when `buf` holds
+    /// [`LEAN_SLACK`] bytes past the line, the byte-by-byte scan when it
+    /// does not or when the straight-line path declines.
+    #[inline(always)]
+    fn parse_line_in(&self, buf: &[u8], n: usize) -> Option<(f64, [f64; 3])> {
+        if buf.len() >= n + LEAN_SLACK {
+            if let Some(r) = self.parse_lean(buf, n) {
+                return Some(r);
+            }
+        }
+        self.parse_line(&buf[..n])
+    }
+
+    /// The row of a line (the first `n` bytes of `buf`, followed in `buf`
+    /// by its line end and at least [`LEAN_SLACK`] - 1 more bytes) in
+    /// which every cell up to the last one used is exactly a number
+    /// ([`lean_number`]) with nothing around it: one separator byte between
+    /// cells, or a run of blanks (leading blanks allowed). The same cells
+    /// and the same arithmetic as [`FastRow::parse_line`], in fewer
+    /// instructions: every 8-byte load is in bounds by the slack (no
+    /// padding copies), the byte after an integer part is taken from the
+    /// register already loaded, and the end of the line needs no test (the
+    /// line end byte is no digit, mark or separator). `None` for anything
+    /// else — blanks around a delimited cell, `+`, more than 7 integer or
+    /// fraction digits, a skipped column, a value beyond the bound — and
+    /// the caller runs the byte-by-byte scan, which accepts that superset
+    /// or declines as always. What this path accepts it converts exactly
+    /// as the scan does, so the same bits (unit tests and
+    /// tests/fast_parser.rs).
+    ///
+    /// Measured (callgrind, 300 k rows `time,x,y,z`): 707 instructions per
+    /// row for the scan, see BENCHMARKS.md for this path.
+    #[inline(always)]
+    fn parse_lean(&self, buf: &[u8], n: usize) -> Option<(f64, [f64; 3])> {
+        let mark = self.second_mark();
+        let blank = |c: u8| c == b' ' || c == b'\t';
+        let mut i = 0;
+        if self.delim.is_none() {
+            while i < n && blank(buf[i]) {
+                i += 1;
+            }
+        }
+        let last = self.roles.len() - 1;
+        let mut t = f64::NAN;
+        let mut v = [0.0; 3];
+        for (k, &role) in self.roles.iter().enumerate() {
+            let (x, e) = lean_number(buf, i, mark)?;
+            // e <= n: the byte at n (the line end) stops every number
+            let c = buf[e];
+            match self.delim {
+                Some(d) => {
+                    if !(e < n && c == d || k == last && e == n) {
+                        return None;
+                    }
+                    i = e + 1;
+                }
+                None => {
+                    if !(e < n && blank(c) || k == last && e == n) {
+                        return None;
+                    }
+                    i = e;
+                    while i < n && blank(buf[i]) {
+                        i += 1;
+                    }
+                    if k < last && i >= n {
+                        return None;
+                    }
+                }
+            }
+            match role {
+                Role::Skip => return None,
+                Role::Time(f) => t = x * f,
+                Role::Axis(a, f) => v[a] = self.checked(x, f)?,
+            }
+        }
+        Some((t, v))
+    }
+
+    /// The decimal mark besides `.`: `,` where the layout has a decimal
+    /// comma and `,` does not separate columns, else `.` again.
+    #[inline(always)]
+    fn second_mark(&self) -> u8 {
+        if self.decimal_comma && self.delim != Some(b',') {
+            b','
+        } else {
+            b'.'
+        }
     }
 
     /// Columns separated by one byte; blanks around a cell are allowed.
@@ -444,6 +534,64 @@ impl FastRow {
         }
         Some((clinger(m, frac, neg), i))
     }
+}
+
+/// Bytes [`FastRow::parse_lean`] needs in its buffer past the line: a
+/// number starting at the line end reads 17 bytes (sign, 8 integer, 8
+/// fraction).
+const LEAN_SLACK: usize = 17;
+
+/// Eight bytes of `s` from `i` minus `'0'` in every byte, and the length of
+/// the run of digits at the start (0..=8): byte `b` is a digit exactly when
+/// `b - '0'` (mod 256) is below 10 without a borrow, which both `+ 0x76`
+/// (carry into the top bit from 10 on) and the top bit of `b - '0'`
+/// (a borrow) detect, per byte.
+#[inline(always)]
+fn digit_run(s: &[u8], i: usize) -> (u64, usize) {
+    let d = load8(&s[i..i + 8]).wrapping_sub(0x3030_3030_3030_3030);
+    let non = (d.wrapping_add(0x7676_7676_7676_7676) | d) & 0x8080_8080_8080_8080;
+    (d, (non.trailing_zeros() / 8) as usize)
+}
+
+/// The value of the first `k < 8` digit bytes of `d` (bytes minus `'0'`,
+/// the first lowest), Lemire's eight-digit reduction as in [`digits8`].
+#[inline(always)]
+fn digit_value(d: u64, k: usize) -> u64 {
+    if k == 0 {
+        return 0;
+    }
+    let mut v = d << (8 * (8 - k));
+    v = (v.wrapping_mul(10).wrapping_add(v >> 8)) & 0x00FF_00FF_00FF_00FF;
+    v = (v.wrapping_mul(100).wrapping_add(v >> 16)) & 0x0000_FFFF_0000_FFFF;
+    v.wrapping_mul(10000).wrapping_add(v >> 32) & 0xFFFF_FFFF
+}
+
+/// `[-]digits[.digits]` at `i` of `s` (7 digits at most on either side, one
+/// at least; `mark` is the second decimal mark besides `.`), its value and
+/// the index just past it; `s` holds 17 bytes from `i`. The integer value,
+/// the fraction and their lengths are those [`FastRow::number`] finds, and
+/// the value is the same [`clinger`] division.
+#[inline(always)]
+fn lean_number(s: &[u8], i: usize, mark: u8) -> Option<(f64, usize)> {
+    let neg = s[i] == b'-';
+    let j = i + usize::from(neg);
+    let (d, ki) = digit_run(s, j);
+    if ki == 8 {
+        return None;
+    }
+    let int = digit_value(d, ki);
+    // the byte after the integer digits, from the same register
+    let c = ((d >> (8 * ki)) as u8).wrapping_add(b'0');
+    if c != b'.' && c != mark {
+        return (ki > 0).then(|| (clinger(int, 0, neg), j + ki));
+    }
+    let f0 = j + ki + 1;
+    let (d2, kf) = digit_run(s, f0);
+    if kf == 8 || ki + kf == 0 {
+        return None;
+    }
+    let m = int * POW10_U64[kf] + digit_value(d2, kf);
+    Some((clinger(m, kf, neg), f0 + kf))
 }
 
 /// A parsed row: file line, time (s, or NaN without a time column), x/y/z m/s^2.
@@ -720,6 +868,114 @@ mod tests {
                 .map(|(v, e)| (v.to_bits(), e));
             assert_eq!(fast, slow, "{t}");
         }
+    }
+
+    /// Random rows of 1-4 cells (plain numbers, and now and then a `+`, a
+    /// blank, an empty cell, an exponent, a long digit run, a CR, a trailing
+    /// column) for every separator and decimal mark: the straight-line path,
+    /// where it accepts, gives the bits of the byte-by-byte scan, and it
+    /// accepts every plain row (so the comparison is not vacuous).
+    #[test]
+    fn straight_line_path_equals_the_byte_by_byte_scan() {
+        let mut st = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = |m: u64| {
+            st ^= st << 13;
+            st ^= st >> 7;
+            st ^= st << 17;
+            st % m
+        };
+        let layouts = [
+            (Some(b','), false),
+            (Some(b';'), true),
+            (Some(b';'), false),
+            (Some(b'\t'), false),
+            (None, false),
+            (None, true),
+        ];
+        let mut lean_rows = 0;
+        for &(delim, decimal_comma) in &layouts {
+            for ncol in 1..=4usize {
+                let roles: Vec<Role> = (0..ncol)
+                    .map(|c| match c {
+                        0 if ncol == 4 => Role::Time(1e-3),
+                        _ => Role::Axis(c % 3, if c == 2 { -9.80665 } else { 1.0 }),
+                    })
+                    .collect();
+                let p = FastRow {
+                    delim,
+                    decimal_comma,
+                    roles,
+                    max_accel: 500.0,
+                    ..plain()
+                };
+                let sep = delim.map_or(" ".to_string(), |d| (d as char).to_string());
+                let mark = if decimal_comma { ',' } else { '.' };
+                for _ in 0..20_000 {
+                    let odd = next(4) == 0;
+                    let mut line = String::new();
+                    if delim.is_none() && next(4) == 0 {
+                        line.push_str("  ");
+                    }
+                    for c in 0..ncol {
+                        if c > 0 {
+                            line.push_str(&sep);
+                            if delim.is_none() && next(3) == 0 {
+                                line.push('\t');
+                            }
+                        }
+                        let quirk = if odd { next(9) } else { 99 };
+                        match quirk {
+                            0 => line.push('+'),
+                            1 => line.push(' '),
+                            _ => {}
+                        }
+                        if next(2) == 0 {
+                            line.push('-');
+                        }
+                        let ki = if quirk == 2 { 8 + next(3) } else { next(4) };
+                        for _ in 0..ki {
+                            line.push((b'0' + next(10) as u8) as char);
+                        }
+                        if next(5) > 0 || ki == 0 {
+                            line.push(if quirk == 3 { '.' } else { mark });
+                            let kf = if quirk == 4 { 8 } else { 1 + next(7) };
+                            for _ in 0..kf {
+                                line.push((b'0' + next(10) as u8) as char);
+                            }
+                        }
+                        match quirk {
+                            5 => line.push_str("e3"),
+                            6 if c == ncol - 1 => line.push_str(&sep),
+                            7 if c == ncol - 1 => line.push_str(&format!("{sep}x")),
+                            8 => line.clear(),
+                            _ => {}
+                        }
+                    }
+                    let cr = next(5) == 0;
+                    let mut buf = line.clone().into_bytes();
+                    if cr {
+                        buf.push(b'\r');
+                    }
+                    buf.push(b'\n');
+                    // the next line, then slack
+                    buf.extend_from_slice(b"9.75,1\n");
+                    buf.resize(buf.len().max(line.len() + LEAN_SLACK), b'7');
+                    let n = line.len();
+                    let scan = p.parse_line(line.as_bytes());
+                    let bits = |r: Option<(f64, [f64; 3])>| {
+                        r.map(|(t, v)| (t.to_bits(), v.map(f64::to_bits)))
+                    };
+                    if let Some(r) = p.parse_lean(&buf, n) {
+                        lean_rows += 1;
+                        assert_eq!(bits(Some(r)), bits(scan), "{line:?}");
+                    } else {
+                        assert!(odd || scan.is_none(), "plain row declined: {line:?}");
+                    }
+                    assert_eq!(bits(p.parse_line_in(&buf, n)), bits(scan), "{line:?}");
+                }
+            }
+        }
+        assert!(lean_rows > 200_000, "{lean_rows}");
     }
 
     #[test]

@@ -278,16 +278,20 @@ pub fn parse_f64(s: &[u8], decimal_comma: bool) -> Option<f64> {
 /// fast path: one correctly rounded IEEE division of two exact values, so
 /// the correctly rounded decimal value). The one conversion step of the
 /// general parser and the fused one ([`super::fast`]), so both give the
-/// same bits. The sign is set on the bit (the quotient is >= 0, so this is
-/// exactly `-v`, also for -0), without a branch on it.
+/// same bits. The sign comes from a multiplication by `-1.0` or `1.0`
+/// (exact, so exactly `-v`, also for -0), without a branch on it.
 ///
 /// # Panics
 /// If `frac` is 23 or more (callers check).
 #[inline(always)]
 pub(crate) fn clinger(m: u64, frac: usize, neg: bool) -> f64 {
     debug_assert!(m < (1u64 << 53));
-    let v = m as f64 / POW10[frac];
-    f64::from_bits(v.to_bits() | (u64::from(neg) << 63))
+    // m < 2^53 converts exactly through i64 (one instruction; the u64
+    // conversion of the x86-64 baseline is a four-instruction sequence)
+    let v = (m as i64) as f64 / POW10[frac];
+    // times +-1 (exact, -0 included): the sign stays in the floating-point
+    // unit instead of a round trip through an integer register
+    v * f64::from_bits(1f64.to_bits() | (u64::from(neg) << 63))
 }
 
 fn slow(s: &[u8], decimal_comma: bool) -> Option<f64> {
