@@ -1010,6 +1010,32 @@ impl Source for CsvSource {
         let ti = self.layout.time.as_ref().map(|c| c.index);
         let mut n = 0;
         while n < self.block_len {
+            if self.lookahead.is_empty() && !self.resample && self.bulk_pos < self.bulk.len() {
+                // rows the slab parser has ready: moved column by column up
+                // to the first one the per-row checks below would refuse,
+                // which then goes through them and gets its error there
+                let take = (self.bulk.len() - self.bulk_pos).min(self.block_len - n);
+                let rows = &self.bulk[self.bulk_pos..self.bulk_pos + take];
+                let ok = match ti {
+                    Some(_) => regular_prefix(rows, self.prev.map(|p| p.1), self.step),
+                    None => take,
+                };
+                let rows = &rows[..ok];
+                block.lines.extend(rows.iter().map(|r| r.0));
+                for a in 0..3 {
+                    if block.present[a] {
+                        block.channels[a].extend(rows.iter().map(|r| r.2[a]));
+                    }
+                }
+                if let Some(&last) = rows.last() {
+                    self.prev = Some(last);
+                }
+                self.bulk_pos += ok;
+                n += ok;
+                if ok == take {
+                    continue;
+                }
+            }
             let Some(row) = self.next_raw()? else {
                 self.done = true;
                 break;
@@ -1091,9 +1117,64 @@ impl Source for CsvSource {
     }
 }
 
+/// How many rows from the start of `rows` pass the time checks of
+/// [`CsvSource::next_block`] without resampling (strictly increasing, step
+/// within [`JITTER_TOLERANCE`] of `step`), after a row at `prev` (none: the
+/// first row passes unchecked). The same comparisons, so the first row it
+/// stops at is the one the per-row path refuses.
+fn regular_prefix(rows: &[Row], prev: Option<f64>, step: f64) -> usize {
+    let mut tp = prev;
+    for (k, r) in rows.iter().enumerate() {
+        let t = r.1;
+        if let Some(tp) = tp {
+            let dt = t - tp;
+            let clearly_regular = (dt - step).abs() <= 0.99 * JITTER_TOLERANCE * step;
+            if t <= tp || (!clearly_regular && ((dt - step) / step).abs() > JITTER_TOLERANCE) {
+                return k;
+            }
+        }
+        tp = Some(t);
+    }
+    rows.len()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn regular_prefix_stops_at_the_first_row_the_per_row_checks_refuse() {
+        let rows = |ts: &[f64]| -> Vec<Row> {
+            ts.iter()
+                .enumerate()
+                .map(|(i, &t)| (i as u64 + 2, t, [0.0; 3]))
+                .collect()
+        };
+        let step = 0.001;
+        assert_eq!(regular_prefix(&rows(&[]), None, step), 0);
+        assert_eq!(regular_prefix(&rows(&[0.0, 0.001, 0.002]), None, step), 3);
+        // the first row is checked against the previous one when there is one
+        assert_eq!(regular_prefix(&rows(&[0.0, 0.001]), Some(0.0), step), 0);
+        assert_eq!(regular_prefix(&rows(&[0.001, 0.002]), Some(0.0), step), 2);
+        // backwards, repeated, 1.5 % late; 0.99 % late passes
+        assert_eq!(regular_prefix(&rows(&[0.0, 0.001, 0.0005]), None, step), 2);
+        assert_eq!(regular_prefix(&rows(&[0.0, 0.001, 0.001]), None, step), 2);
+        assert_eq!(
+            regular_prefix(&rows(&[0.0, 0.001, 0.002015]), None, step),
+            2
+        );
+        assert_eq!(
+            regular_prefix(&rows(&[0.0, 0.001, 0.0020099]), None, step),
+            3
+        );
+        // exactly at the tolerance: the exact test decides, as per row
+        let edge = 0.001 + 0.001 * (1.0 + JITTER_TOLERANCE);
+        let per_row = ((edge - 0.001 - step) / step).abs() > JITTER_TOLERANCE;
+        assert_eq!(
+            regular_prefix(&rows(&[0.0, 0.001, edge]), None, step),
+            if per_row { 2 } else { 3 }
+        );
+    }
 
     fn open_str(text: &str, opts: &CsvOptions) -> Result<CsvSource> {
         CsvSource::from_reader(
