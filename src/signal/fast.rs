@@ -228,8 +228,33 @@ impl FastRow {
     ) -> (usize, u64) {
         let mut pos = 0;
         let mut line_no = first_line;
-        while let Some(k) = memchr::memchr(b'\n', &slab[pos..]) {
-            let mut line = &slab[pos..pos + k];
+        loop {
+            let rest = &slab[pos..];
+            // the straight-line path finds the line end itself (the byte
+            // after the last cell used), so most lines need no newline search
+            if rest.len() >= OPEN_MIN_BYTES {
+                if let Some((t, v, e)) = self.parse_lean_open(rest) {
+                    let end = match rest[e] {
+                        b'\n' => Some((e, e + 1)),
+                        b'\r' => (rest[e + 1] == b'\n').then_some((e, e + 2)),
+                        // more columns: the line goes on to its newline
+                        _ => memchr::memchr(b'\n', &rest[e..]).map(|k| {
+                            let nl = e + k;
+                            (if rest[nl - 1] == b'\r' { nl - 1 } else { nl }, nl + 1)
+                        }),
+                    };
+                    if let Some((_, next)) = end.filter(|&(n, _)| n <= MAX_LINE_BYTES) {
+                        out.push((line_no, t, v));
+                        line_no += 1;
+                        pos += next;
+                        continue;
+                    }
+                }
+            }
+            let Some(k) = memchr::memchr(b'\n', rest) else {
+                break;
+            };
+            let mut line = &rest[..k];
             if let [head @ .., b'\r'] = line {
                 line = head;
             }
@@ -240,7 +265,7 @@ impl FastRow {
                 None | Some(&b'#') => break,
                 Some(_) => {}
             }
-            let Some((t, v)) = self.parse_line_in(&slab[pos..], line.len()) else {
+            let Some((t, v)) = self.parse_line_in(rest, line.len()) else {
                 break;
             };
             out.push((line_no, t, v));
@@ -285,8 +310,35 @@ impl FastRow {
     /// row for the scan, see BENCHMARKS.md for this path.
     #[inline(always)]
     fn parse_lean(&self, buf: &[u8], n: usize) -> Option<(f64, [f64; 3])> {
+        self.lean_cells::<false>(buf, n).map(|(t, v, _)| (t, v))
+    }
+
+    /// [`FastRow::parse_lean`] of the line at the start of `buf` (at least
+    /// [`OPEN_MIN_BYTES`] long) before its end is known: the last cell used
+    /// must be followed by its separator, `\r` or `\n`, whose index is
+    /// returned with the row (the caller finds the line end from there).
+    /// The cells before it cannot cross a line end (no number byte,
+    /// separator or blank is one), so the row is the one
+    /// [`FastRow::parse_lean`] gives once the line end is known.
+    #[inline(always)]
+    fn parse_lean_open(&self, buf: &[u8]) -> Option<(f64, [f64; 3], usize)> {
+        self.lean_cells::<true>(buf, buf.len() - LEAN_SLACK)
+    }
+
+    /// The cells of [`FastRow::parse_lean`] (`OPEN` false: the line is
+    /// `buf[..n]`) or [`FastRow::parse_lean_open`] (`OPEN` true: `n` only
+    /// bounds the reads), and the index just past the last cell used.
+    #[inline(always)]
+    fn lean_cells<const OPEN: bool>(&self, buf: &[u8], n: usize) -> Option<(f64, [f64; 3], usize)> {
         let mark = self.second_mark();
         let blank = |c: u8| c == b' ' || c == b'\t';
+        let line_end = |c: u8, e: usize| {
+            if OPEN {
+                c == b'\n' || c == b'\r'
+            } else {
+                e == n
+            }
+        };
         let mut i = 0;
         if self.delim.is_none() {
             while i < n && blank(buf[i]) {
@@ -296,19 +348,23 @@ impl FastRow {
         let last = self.roles.len() - 1;
         let mut t = f64::NAN;
         let mut v = [0.0; 3];
+        let mut end = 0;
         for (k, &role) in self.roles.iter().enumerate() {
+            if OPEN && i >= n {
+                return None;
+            }
             let (x, e) = lean_number(buf, i, mark)?;
             // e <= n: the byte at n (the line end) stops every number
             let c = buf[e];
             match self.delim {
                 Some(d) => {
-                    if !(e < n && c == d || k == last && e == n) {
+                    if !(e < n && c == d || k == last && line_end(c, e)) {
                         return None;
                     }
                     i = e + 1;
                 }
                 None => {
-                    if !(e < n && blank(c) || k == last && e == n) {
+                    if !(e < n && blank(c) || k == last && line_end(c, e)) {
                         return None;
                     }
                     i = e;
@@ -325,8 +381,9 @@ impl FastRow {
                 Role::Time(f) => t = x * f,
                 Role::Axis(a, f) => v[a] = self.checked(x, f)?,
             }
+            end = e;
         }
-        Some((t, v))
+        Some((t, v, end))
     }
 
     /// The decimal mark besides `.`: `,` where the layout has a decimal
@@ -541,6 +598,11 @@ impl FastRow {
 /// fraction).
 const LEAN_SLACK: usize = 17;
 
+/// Bytes left in a slab from which [`FastRow::parse_lines`] lets the
+/// straight-line path find the line end itself (a longer line, or one
+/// near the end of the slab, is found by the newline search first).
+const OPEN_MIN_BYTES: usize = 512;
+
 /// Eight bytes of `s` from `i` minus `'0'` in every byte, and the length of
 /// the run of digits at the start (0..=8): byte `b` is a digit exactly when
 /// `b - '0'` (mod 256) is below 10 without a borrow, which both `+ 0x76`
@@ -553,7 +615,7 @@ fn digit_run(s: &[u8], i: usize) -> (u64, usize) {
     (d, (non.trailing_zeros() / 8) as usize)
 }
 
-/// The value of the first `k < 8` digit bytes of `d` (bytes minus `'0'`,
+/// The value of the first `k <= 8` digit bytes of `d` (bytes minus `'0'`,
 /// the first lowest), Lemire's eight-digit reduction as in [`digits8`].
 #[inline(always)]
 fn digit_value(d: u64, k: usize) -> u64 {
@@ -579,18 +641,28 @@ fn lean_number(s: &[u8], i: usize, mark: u8) -> Option<(f64, usize)> {
     if ki == 8 {
         return None;
     }
-    let int = digit_value(d, ki);
     // the byte after the integer digits, from the same register
     let c = ((d >> (8 * ki)) as u8).wrapping_add(b'0');
     if c != b'.' && c != mark {
-        return (ki > 0).then(|| (clinger(int, 0, neg), j + ki));
+        return (ki > 0).then(|| (clinger(digit_value(d, ki), 0, neg), j + ki));
     }
     let f0 = j + ki + 1;
     let (d2, kf) = digit_run(s, f0);
     if kf == 8 || ki + kf == 0 {
         return None;
     }
-    let m = int * POW10_U64[kf] + digit_value(d2, kf);
+    // int * 10^kf + frac: the digits of both runs side by side in one
+    // register and one reduction when they fit in 8 bytes, else two
+    let m = if ki + kf <= 8 {
+        let int_bytes = if ki == 0 {
+            0
+        } else {
+            d & (u64::MAX >> (64 - 8 * ki))
+        };
+        digit_value(int_bytes | (d2 << (8 * ki)), ki + kf)
+    } else {
+        digit_value(d, ki) * POW10_U64[kf] + digit_value(d2, kf)
+    };
     Some((clinger(m, kf, neg), f0 + kf))
 }
 
@@ -972,6 +1044,26 @@ mod tests {
                         assert!(odd || scan.is_none(), "plain row declined: {line:?}");
                     }
                     assert_eq!(bits(p.parse_line_in(&buf, n)), bits(scan), "{line:?}");
+                    // in a slab, where the straight-line path finds the line end
+                    // itself: the same row and the same bytes used (the line and
+                    // its end), or it stops there as the line-by-line path would
+                    let mut slab = buf.clone();
+                    slab.resize(slab.len().max(OPEN_MIN_BYTES + 64), b'\n');
+                    let mut out = Vec::new();
+                    let (used, lines) = p.parse_lines(&slab, 7, &mut out);
+                    let want_used = line.len() + usize::from(cr) + 1;
+                    match scan {
+                        Some(r) if !line.trim().is_empty() => {
+                            // then "9.75,1" too where the layout takes it
+                            assert!(lines >= 1, "{line:?}");
+                            assert_eq!(used == want_used, lines == 1, "{line:?}");
+                            assert_eq!(
+                                (out[0].0, bits(Some((out[0].1, out[0].2)))),
+                                (7, bits(Some(r)))
+                            );
+                        }
+                        _ => assert_eq!((used, lines), (0, 0), "{line:?}"),
+                    }
                 }
             }
         }
