@@ -16,6 +16,14 @@
 //! error, worded and located (line, column) as always. Line numbers come
 //! from the line reader in both cases, so every row keeps its file line.
 //!
+//! Inside a buffered slab ([`FastRow::parse_lines`]) a plain row takes a
+//! straight-line path first ([`FastRow::parse_lean`]): every cell exactly
+//! one number, 8-byte loads kept in bounds by slack after the line instead
+//! of per-byte end tests, the line end found from the byte after the last
+//! cell instead of a newline search. It accepts a subset of what the scan
+//! accepts and converts it with the same integers and the same division,
+//! so rows are the same bits either way.
+//!
 //! A file whose rows the fused parser keeps declining (numpy `savetxt`
 //! exponents, quoted cells) stops trying after [`GIVE_UP_AFTER`] declines
 //! outnumbering a quarter of the accepted rows, so the fallback costs at
@@ -306,8 +314,11 @@ impl FastRow {
     /// as the scan does, so the same bits (unit tests and
     /// tests/fast_parser.rs).
     ///
-    /// Measured (callgrind, 300 k rows `time,x,y,z`): 707 instructions per
-    /// row for the scan, see BENCHMARKS.md for this path.
+    /// Measured (cachegrind, reading 300 k rows `time,x,y,z` of the
+    /// benchmark log): 937 instructions per row read with the byte-by-byte
+    /// scan (707 of them in the scan), 619 with this path and its line-end
+    /// finding ([`FastRow::parse_lines`]); reading the 2-hour 1 kHz log
+    /// alone 0.57 s -> 0.42 s of CPU (BENCHMARKS.md).
     #[inline(always)]
     fn parse_lean(&self, buf: &[u8], n: usize) -> Option<(f64, [f64; 3])> {
         self.lean_cells::<false>(buf, n).map(|(t, v, _)| (t, v))
