@@ -281,12 +281,7 @@ pub fn seat_test<'py>(
         let mut st = run_seat_test(&pairs, &opts).py_err()?;
         if let Some(spec) = &fo.fit {
             let template = SeatModel::resolve(spec, Path::new("")).py_err()?;
-            let name = fo
-                .fit_out
-                .as_ref()
-                .and_then(|p| p.file_stem())
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_else(|| "my-seat".into());
+            let name = wbv::seat_test::fit::model_name_for(fo.fit_out.as_deref());
             let fit_opts = FitOptions {
                 mass_kg: fo.mass.unwrap_or(f64::NAN),
                 max_fit_s: fo.fit_seconds,

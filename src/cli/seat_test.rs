@@ -215,12 +215,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut st = seat_test(&pairs, &opts)?;
     if let Some(spec) = &args.fit {
         let template = load_model(spec)?;
-        let name = args
-            .fit_out
-            .as_ref()
-            .and_then(|p| p.file_stem())
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "my-seat".into());
+        let name = wbv::seat_test::fit::model_name_for(args.fit_out.as_deref());
         let fo = FitOptions {
             mass_kg: args.mass.unwrap_or(f64::NAN),
             max_fit_s: args.fit_seconds,

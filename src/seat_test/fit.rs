@@ -72,6 +72,14 @@ const FAILED_COST: f64 = 1e3;
 /// NRMSE above which the topology is reported as not explaining the data.
 pub const POOR_FIT_NRMSE: f64 = 0.3;
 
+/// Name given to the calibrated model: the file stem of the TOML it is
+/// saved to (`my-seat.toml` -> `my-seat`), else `my-seat`.
+pub fn model_name_for(out: Option<&std::path::Path>) -> String {
+    out.and_then(|p| p.file_stem())
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "my-seat".into())
+}
+
 /// Options of a calibration.
 #[derive(Debug, Clone)]
 pub struct FitOptions {
@@ -1134,4 +1142,21 @@ fn uncertainty(
             (var.is_finite() && var >= 0.0 && jtj[(i, i)] > 0.0).then(|| var.sqrt())
         })
         .collect())
+}
+
+#[cfg(test)]
+mod name_tests {
+    use super::model_name_for;
+    use std::path::Path;
+
+    #[test]
+    fn model_name_is_the_file_stem_of_the_output() {
+        assert_eq!(
+            model_name_for(Some(Path::new("out/tractor-7.toml"))),
+            "tractor-7"
+        );
+        assert_eq!(model_name_for(Some(Path::new("seat"))), "seat");
+        assert_eq!(model_name_for(None), "my-seat");
+        assert_eq!(model_name_for(Some(Path::new(""))), "my-seat");
+    }
 }
