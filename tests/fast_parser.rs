@@ -133,6 +133,12 @@ struct Gen {
     time: Option<&'static str>,
     n: usize,
     odd: Vec<(usize, String)>,
+    /// An unused column between y and z (the fused parser's straight-line
+    /// path declines layouts with skipped columns, so without it the rows
+    /// go through that path).
+    other: bool,
+    /// CR LF line ends.
+    crlf: bool,
 }
 
 impl Gen {
@@ -141,15 +147,21 @@ impl Gen {
         let mut w = std::io::BufWriter::new(std::fs::File::create(&p).unwrap());
         let d = self.delim;
         writeln!(w, "# generated for tests/fast_parser.rs").unwrap();
-        let head = match self.time {
-            Some(t) => format!("{t}{d}acc_x[g]{d}acc_y{d}other{d}acc_z"),
-            None => format!("acc_x[g]{d}acc_y{d}other{d}acc_z"),
+        let other = if self.other {
+            format!("other{d}")
+        } else {
+            String::new()
         };
-        writeln!(w, "{head}").unwrap();
+        let head = match self.time {
+            Some(t) => format!("{t}{d}acc_x[g]{d}acc_y{d}{other}acc_z"),
+            None => format!("acc_x[g]{d}acc_y{d}{other}acc_z"),
+        };
+        let eol = if self.crlf { "\r\n" } else { "\n" };
+        write!(w, "{head}{eol}").unwrap();
         let mut st = 0x2545_F491_4F6C_DD1Du64;
         for i in 0..self.n {
             if let Some((_, line)) = self.odd.iter().find(|(r, _)| *r == i) {
-                writeln!(w, "{line}").unwrap();
+                write!(w, "{line}{eol}").unwrap();
                 // a data line replaces the row; a blank or comment line is put in before it
                 if !(line.trim().is_empty() || line.starts_with('#')) {
                     continue;
@@ -159,12 +171,11 @@ impl Gen {
             st ^= st >> 7;
             st ^= st << 17;
             let r = |k: u64| ((st >> k) % 200_000) as f64 / 100_000.0 - 1.0;
-            let cells = [
-                format!("{:.5}", 0.1 * r(3)),
-                format!("{:.4}", r(11)),
-                format!("{}", st % 7),
-                format!("{:.6}", 9.81 + r(23)),
-            ];
+            let mut cells = vec![format!("{:.5}", 0.1 * r(3)), format!("{:.4}", r(11))];
+            if self.other {
+                cells.push(format!("{}", st % 7));
+            }
+            cells.push(format!("{:.6}", 9.81 + r(23)));
             let mut line = match self.time {
                 Some(t) if t.contains("ms") => format!("{}{d}", 2 * i),
                 Some(_) => format!("{:.3}{d}", i as f64 * 0.002),
@@ -174,7 +185,7 @@ impl Gen {
             if self.comma {
                 line = line.replace('.', ",");
             }
-            writeln!(w, "{line}").unwrap();
+            write!(w, "{line}{eol}").unwrap();
         }
         w.flush().unwrap();
         p
@@ -200,17 +211,21 @@ fn generated_layouts_read_alike_with_and_without_time() {
     };
     for (name, d, comma) in layouts() {
         for time in [None, Some("time_ms"), Some("time")] {
-            let g = Gen {
-                delim: d,
-                comma,
-                time,
-                n: 5000,
-                odd: vec![(1800, String::new()), (2500, "# a comment".into())],
-            };
-            let p = g.write(dir.path(), &format!("{name}.txt"));
-            let n = same(&p, &rate);
-            // every row but the detection's first one goes through the fused parser
-            assert_eq!(n, 4999, "{name} {time:?}");
+            for (other, crlf) in [(true, false), (false, false), (false, true)] {
+                let g = Gen {
+                    delim: d,
+                    comma,
+                    time,
+                    n: 5000,
+                    odd: vec![(1800, String::new()), (2500, "# a comment".into())],
+                    other,
+                    crlf,
+                };
+                let p = g.write(dir.path(), &format!("{name}.txt"));
+                let n = same(&p, &rate);
+                // every row but the detection's first one goes through the fused parser
+                assert_eq!(n, 4999, "{name} {time:?} other={other} crlf={crlf}");
+            }
         }
     }
 }
@@ -315,17 +330,25 @@ fn odd_lines_mid_file_give_the_same_rows_or_the_same_error() {
             // after the look-ahead (1024 rows), the buffered slab is rows
             // 1024..4000: row 3000 is in its second half (parsed on the
             // helper thread by `RowParser::FusedParallel`), row 1500 in the first
-            for ((what, line), at_row) in [3000, 1500].into_iter().flat_map(|row| {
-                odd_lines(d, comma, time, row)
-                    .into_iter()
-                    .map(move |o| (o, row))
-            }) {
+            // with the unused column (byte-by-byte scan), and without it,
+            // CR LF (straight-line path; odd lines then have an extra cell)
+            for (((what, line), at_row), other) in [3000, 1500]
+                .into_iter()
+                .flat_map(|row| {
+                    odd_lines(d, comma, time, row)
+                        .into_iter()
+                        .map(move |o| (o, row))
+                })
+                .flat_map(|o| [(o.clone(), true), (o, false)])
+            {
                 let g = Gen {
                     delim: d,
                     comma,
                     time: time.then_some("time_ms"),
                     n: 4000,
                     odd: vec![(at_row, line)],
+                    other,
+                    crlf: !other,
                 };
                 let p = g.write(dir.path(), "odd.txt");
                 for o in [
@@ -382,6 +405,8 @@ fn resampled_gaps_keep_their_file_lines() {
         odd.push((row, format!("{},0.1,0.2,3,9.81", 2 * (row + skip))));
     }
     let g = Gen {
+        other: true,
+        crlf: false,
         delim: ",",
         comma: false,
         time: Some("time_ms"),
