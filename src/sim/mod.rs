@@ -71,11 +71,13 @@
 //! with [`Error::Integration`].
 
 pub mod analytic;
+mod lanes;
 pub mod peak;
 pub mod plot;
 pub mod source;
 pub mod sweep;
 
+pub use lanes::{LaneSim, LANES};
 pub use source::SeatSource;
 pub use sweep::{
     parse_freqs, summarize, transmissibility, transmissibility_with, Curve, Method, Point, Summary,
@@ -112,55 +114,131 @@ pub const ONSET_TOL_M: f64 = 1e-9;
 /// Relative velocity treated as runaway (m/s).
 const RUNAWAY_VELOCITY_M_S: f64 = 100.0;
 
-#[derive(Debug, Clone, Copy)]
+/// The arithmetic a spring law needs: `f64` for the scalar integrator,
+/// `wide::f64x4` for the lane integrator ([`lanes`]). Every operation is the
+/// correctly rounded IEEE one in both, so a law evaluates to the same bits.
+pub(crate) trait Real:
+    Copy
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<Output = Self>
+    + std::ops::Div<Output = Self>
+{
+    fn splat(x: f64) -> Self;
+    fn sqrt(self) -> Self;
+}
+
+impl Real for f64 {
+    #[inline(always)]
+    fn splat(x: f64) -> f64 {
+        x
+    }
+    #[inline(always)]
+    fn sqrt(self) -> f64 {
+        f64::sqrt(self)
+    }
+}
+
+impl Real for wide::f64x4 {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        wide::f64x4::splat(x)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        wide::f64x4::sqrt(self)
+    }
+}
+
+/// A spring law `F(z)` (N, `z` from the unloaded position). One
+/// implementation per [`SpringRt`] form, generic over the arithmetic, shared
+/// by the scalar integrator and the lane integrator ([`lanes`]) so both
+/// evaluate the same expression.
+pub(crate) trait SpringLaw: Copy {
+    fn force<T: Real>(self, z: T) -> T;
+}
+
+/// Linear spring `k z`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct LinearLaw {
+    k: f64,
+}
+
+impl SpringLaw for LinearLaw {
+    #[inline(always)]
+    fn force<T: Real>(self, z: T) -> T {
+        T::splat(self.k) * z
+    }
+}
+
+/// Exact QZS spring (paper eq. (2)): vertical spring plus two inclined
+/// springs of stiffness `k_h` and free length `l0` at minimum length `lmin`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct QzsLaw {
+    kv: f64,
+    kh2: f64,
+    lmin2: f64,
+    l0: f64,
+}
+
+impl SpringLaw for QzsLaw {
+    #[inline(always)]
+    fn force<T: Real>(self, z: T) -> T {
+        let l = (z * z + T::splat(self.lmin2)).sqrt();
+        T::splat(self.kv) * z + T::splat(self.kh2) * (T::splat(1.0) - T::splat(self.l0) / l) * z
+    }
+}
+
+/// Cubic polynomial spring `k1 z + k3 z^3` (also the Taylor form of a QZS).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PolyLaw {
+    k1: f64,
+    k3: f64,
+}
+
+impl SpringLaw for PolyLaw {
+    #[inline(always)]
+    fn force<T: Real>(self, z: T) -> T {
+        T::splat(self.k1) * z + T::splat(self.k3) * z * z * z
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
 enum SpringRt {
-    Linear {
-        k: f64,
-    },
-    QzsExact {
-        kv: f64,
-        kh2: f64,
-        lmin2: f64,
-        l0: f64,
-    },
-    Poly {
-        k1: f64,
-        k3: f64,
-    },
+    Linear(LinearLaw),
+    QzsExact(QzsLaw),
+    Poly(PolyLaw),
 }
 
 impl SpringRt {
     fn from(s: &Spring) -> SpringRt {
         match *s {
-            Spring::Linear { k_n_m } => SpringRt::Linear { k: k_n_m },
+            Spring::Linear { k_n_m } => SpringRt::Linear(LinearLaw { k: k_n_m }),
             Spring::Qzs {
                 k_v_n_m,
                 k_h_n_m,
                 l_min_m,
                 l_0_m,
                 form: QzsForm::Exact,
-            } => SpringRt::QzsExact {
+            } => SpringRt::QzsExact(QzsLaw {
                 kv: k_v_n_m,
                 kh2: 2.0 * k_h_n_m,
                 lmin2: l_min_m * l_min_m,
                 l0: l_0_m,
-            },
-            Spring::Qzs { .. } | Spring::Polynomial { .. } => SpringRt::Poly {
+            }),
+            Spring::Qzs { .. } | Spring::Polynomial { .. } => SpringRt::Poly(PolyLaw {
                 k1: s.stiffness(0.0),
                 k3: s.cubic_coefficient(0.0),
-            },
+            }),
         }
     }
 
     #[inline(always)]
     fn force(&self, z: f64) -> f64 {
         match *self {
-            SpringRt::Linear { k } => k * z,
-            SpringRt::QzsExact { kv, kh2, lmin2, l0 } => {
-                let l = (z * z + lmin2).sqrt();
-                kv * z + kh2 * (1.0 - l0 / l) * z
-            }
-            SpringRt::Poly { k1, k3 } => k1 * z + k3 * z * z * z,
+            SpringRt::Linear(law) => law.force(z),
+            SpringRt::QzsExact(law) => law.force(z),
+            SpringRt::Poly(law) => law.force(z),
         }
     }
 }
@@ -202,10 +280,15 @@ impl StageRt {
     fn force(&self, z: f64, v: f64) -> f64 {
         let zg = self.zs + z;
         let mut f = self.spring.force(zg) - self.fs + self.c * v;
+        // the stop pushes, never pulls: max(., 0) / min(., 0) written as
+        // selects, as the lane integrator does them (same for every value
+        // but -0.0, where max/min may return either zero)
         if zg > self.up {
-            f += (self.ks * (zg - self.up) + self.cs * v).max(0.0);
+            let e = self.ks * (zg - self.up) + self.cs * v;
+            f += if e > 0.0 { e } else { 0.0 };
         } else if zg < -self.down {
-            f += (self.ks * (zg + self.down) + self.cs * v).min(0.0);
+            let e = self.ks * (zg + self.down) + self.cs * v;
+            f += if e < 0.0 { e } else { 0.0 };
         }
         f
     }
