@@ -24,8 +24,9 @@ use crate::metrics::iso2631_5::{
 };
 use crate::seat::{Preload, SeatModel};
 use crate::signal::{Block, Source};
-use crate::sim::{transmissibility, Curve, Method as SweepMethod, SeatSim, TABLE_A1_FREQS_HZ};
-use rayon::prelude::*;
+use crate::sim::{
+    transmissibility, Curve, LaneSim, Method as SweepMethod, SeatSim, LANES, TABLE_A1_FREQS_HZ,
+};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -288,27 +289,45 @@ impl DcBlock {
     }
 }
 
-struct Job {
+/// One seat option at up to [`LANES`] operator masses, simulated together
+/// (bit-identical to one [`SeatSim`] per mass, see [`LaneSim`]).
+struct Group {
     seat: usize,
-    mass_kg: f64,
-    sim: SeatSim,
-    dc: DcBlock,
-    input: Vec<f64>,
+    masses: Vec<f64>,
+    sim: LaneSim,
+    /// Seat-top z of the current block, lane-major.
+    out: Vec<f64>,
+    /// Seat-top z of the previous block (being analysed), lane-major.
+    prev: Vec<f64>,
+    /// Each mass's seat-top analysis.
+    tops: Vec<SeatTop>,
+}
+
+/// The seat-top analysis of one mass.
+struct SeatTop {
     block: Block,
     sink: AnalysisSink,
 }
 
-impl Job {
-    fn push(&mut self, floor: &Block) -> Result<()> {
-        let z = &floor.channels[2];
-        self.dc.process(z, &mut self.input);
-        let out = &mut self.block.channels[2];
-        out.clear();
-        out.resize(self.input.len(), 0.0);
-        self.sim.process_block(&self.input, out)?;
-        self.block.start = floor.start;
+impl SeatTop {
+    fn push(&mut self, z: &[f64], start: u64) {
+        let ch = &mut self.block.channels[2];
+        ch.clear();
+        ch.extend_from_slice(z);
+        self.block.start = start;
         self.sink.push(&self.block);
-        Ok(())
+    }
+}
+
+/// Analyse the previous block of every group (`len` samples from `start`),
+/// one task per mass.
+fn analyse_prev<'s>(s: &rayon::Scope<'s>, groups: &'s mut [Group], len: usize, start: u64) {
+    for g in groups {
+        let prev = &g.prev;
+        for (l, top) in g.tops.iter_mut().enumerate() {
+            let z = &prev[l * len..(l + 1) * len];
+            s.spawn(move |_| top.push(z, start));
+        }
     }
 }
 
@@ -688,43 +707,97 @@ pub fn compare_source(
     let scenario = seat_opts.shocks.unwrap_or_default();
     seat_opts.shocks = (fs > MIN_SAMPLE_RATE_HZ).then_some(scenario);
     let mut floor_sink = AnalysisSink::new(fs, present, &opts.analysis)?;
-    let mut jobs = build_jobs(opts, &seat_opts, fs)?;
-    stream(source, &mut jobs, &mut floor_sink, progress)?;
+    let mut groups = build_groups(opts, &seat_opts, fs)?;
+    stream(source, &mut groups, &mut floor_sink, progress)?;
     let samples = floor_sink.samples();
     let input = InputInfo::new(source.label(), fs, samples);
     let floor = floor_sink.finish(input)?;
-    let results = jobs
-        .into_iter()
-        .map(|job| seat_result(job, opts, &seat_opts, &ids, &floor))
-        .collect::<Result<Vec<_>>>()?;
+    let mut results = Vec::new();
+    for g in groups {
+        for (l, top) in g.tops.into_iter().enumerate() {
+            let (seat, mass) = (g.seat, g.masses[l]);
+            results.push(seat_result(
+                (seat, mass, g.sim.sim(l), top.sink),
+                opts,
+                &seat_opts,
+                &ids,
+                &floor,
+            )?);
+        }
+    }
     assemble(opts, ids, baseline, floor, results, scenario)
 }
 
-/// Pipelined streaming: while the jobs simulate block k on the pool, this
-/// thread analyses the floor of block k and reads or generates block k + 1.
-/// Memory is two blocks whatever the record length.
+/// Pipelined streaming: while the groups simulate block k on the pool and
+/// the seat tops of block k - 1 are analysed there (one task per group and
+/// per mass, so the two threads stay busy), this thread analyses the floor
+/// of block k and reads or generates block k + 1. The floor z is DC-blocked
+/// once per block for all groups. Memory is a few blocks whatever the
+/// record length.
 fn stream(
     source: &mut dyn Source,
-    jobs: &mut [Job],
+    groups: &mut [Group],
     floor_sink: &mut AnalysisSink,
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Result<()> {
     let present = source.axes();
     let (mut block, mut next) = (Block::new(present), Block::new(present));
+    let mut dc = DcBlock::new(source.sample_rate(), DC_BLOCK_HZ);
+    let mut input = Vec::new();
+    // length and start of the previous block, still to be analysed
+    let mut pending: Option<(usize, u64)> = None;
     let mut more = source.next_block(&mut block)?;
     while more {
-        let mut simulated = Ok(());
+        dc.process(&block.channels[2], &mut input);
+        let mut simulated: Vec<Result<()>> = groups.iter().map(|_| Ok(())).collect();
         let read = rayon::in_place_scope(|s| {
-            s.spawn(|_| simulated = jobs.par_iter_mut().try_for_each(|j| j.push(&block)));
+            let (input, groups) = (&input, &mut *groups);
+            // the simulations first: the longest tasks
+            let mut sims = Vec::with_capacity(groups.len());
+            let mut rest = Vec::with_capacity(groups.len());
+            for g in groups.iter_mut() {
+                let Group {
+                    sim,
+                    out,
+                    prev,
+                    tops,
+                    ..
+                } = g;
+                sims.push((sim, out));
+                rest.push((prev, tops));
+            }
+            for ((sim, out), r) in sims.into_iter().zip(simulated.iter_mut()) {
+                s.spawn(move |_| {
+                    out.clear();
+                    out.resize(sim.lanes() * input.len(), 0.0);
+                    *r = sim.process_block(input, out);
+                });
+            }
+            if let Some((len, start)) = pending {
+                for (prev, tops) in rest {
+                    let prev = &*prev;
+                    for (l, top) in tops.iter_mut().enumerate() {
+                        let z = &prev[l * len..(l + 1) * len];
+                        s.spawn(move |_| top.push(z, start));
+                    }
+                }
+            }
             floor_sink.push(&block);
             source.next_block(&mut next)
         });
-        simulated?;
+        simulated.into_iter().collect::<Result<Vec<()>>>()?;
         more = read?;
+        for g in groups.iter_mut() {
+            std::mem::swap(&mut g.out, &mut g.prev);
+        }
+        pending = Some((input.len(), block.start));
         std::mem::swap(&mut block, &mut next);
         if let Some(p) = progress {
             p(floor_sink.samples());
         }
+    }
+    if let Some((len, start)) = pending {
+        rayon::scope(|s| analyse_prev(s, groups, len, start));
     }
     Ok(())
 }
@@ -766,42 +839,48 @@ fn assemble(
     })
 }
 
-/// One job per seat option x mass, before any sample is read (so a bad
-/// model or mass fails early).
-fn build_jobs(opts: &CompareOptions, seat_opts: &AnalysisOptions, fs: f64) -> Result<Vec<Job>> {
-    let mut jobs = Vec::new();
+/// One group per seat option and up to [`LANES`] masses, before any sample
+/// is read (so a bad model or mass fails early).
+fn build_groups(opts: &CompareOptions, seat_opts: &AnalysisOptions, fs: f64) -> Result<Vec<Group>> {
+    let mut groups = Vec::new();
     for (si, seat) in opts.seats.iter().enumerate() {
-        for &m in &opts.masses {
-            jobs.push(Job {
+        for masses in opts.masses.chunks(LANES) {
+            let tops = masses
+                .iter()
+                .map(|_| {
+                    Ok(SeatTop {
+                        block: Block::new([false, false, true]),
+                        sink: AnalysisSink::new(fs, [false, false, true], seat_opts)?,
+                    })
+                })
+                .collect::<Result<Vec<_>>>()?;
+            groups.push(Group {
                 seat: si,
-                mass_kg: m,
-                sim: SeatSim::new(seat, m, opts.preload, fs)?,
-                dc: DcBlock::new(fs, DC_BLOCK_HZ),
-                input: Vec::new(),
-                block: Block::new([false, false, true]),
-                sink: AnalysisSink::new(fs, [false, false, true], seat_opts)?,
+                masses: masses.to_vec(),
+                sim: LaneSim::new(seat, masses, opts.preload, fs)?,
+                out: Vec::new(),
+                prev: Vec::new(),
+                tops,
             });
         }
     }
-    Ok(jobs)
+    Ok(groups)
 }
 
-/// The result of one finished job: seat-top z with the floor x and y.
+/// The result of one finished simulation (seat index, mass, simulator,
+/// seat-top sink): seat-top z with the floor x and y.
 fn seat_result(
-    job: Job,
+    (seat, mass_kg, sim, sink): (usize, f64, &SeatSim, AnalysisSink),
     opts: &CompareOptions,
     seat_opts: &AnalysisOptions,
     ids: &[String],
     floor: &Analysis,
 ) -> Result<SeatResult> {
-    let seat_id = ids[job.seat].clone();
-    let stats = job.sim.stats();
-    let impacts = job.sim.endstop_impacts();
-    let z_only = job.sink.finish(InputInfo {
-        path: format!(
-            "{} through {seat_id} ({} kg)",
-            floor.input.path, job.mass_kg
-        ),
+    let seat_id = ids[seat].clone();
+    let stats = sim.stats();
+    let impacts = sim.endstop_impacts();
+    let z_only = sink.finish(InputInfo {
+        path: format!("{} through {seat_id} ({} kg)", floor.input.path, mass_kg),
         ..floor.input.clone()
     })?;
     let mut axes = BTreeMap::new();
@@ -846,8 +925,8 @@ fn seat_result(
     };
     Ok(SeatResult {
         seat: seat_id,
-        seat_source: option_source(&opts.seats[job.seat]),
-        mass_kg: job.mass_kg,
+        seat_source: option_source(&opts.seats[seat]),
+        mass_kg,
         preload: opts.preload,
         seat_factor,
         vdv_ratio,

@@ -32,12 +32,11 @@ use crate::error::{Error, Result};
 use crate::seat::{Preload, SeatModel};
 use wide::{f64x4, CmpGt, CmpLe, CmpLt};
 
-
 /// Vectors of 4 lanes per [`V`]: the lanes are `G` independent `f64x4`
 /// chains, so the out-of-order core overlaps their dependency chains (one
 /// RK4 step is a chain of four derivative evaluations, each with a square
 /// root and a division for the QZS spring).
-const G: usize = 2;
+const G: usize = 1;
 
 /// Lanes of one [`LaneSim`]: masses advanced together.
 pub const LANES: usize = 4 * G;
@@ -298,12 +297,7 @@ impl LaneSim {
     /// # Errors
     /// [`Error::Argument`] for no masses or more than [`LANES`]; the errors
     /// of [`SeatSim::new`].
-    pub fn new(
-        model: &SeatModel,
-        masses_kg: &[f64],
-        preload: Preload,
-        fs: f64,
-    ) -> Result<LaneSim> {
+    pub fn new(model: &SeatModel, masses_kg: &[f64], preload: Preload, fs: f64) -> Result<LaneSim> {
         if masses_kg.is_empty() || masses_kg.len() > LANES {
             return Err(Error::Argument {
                 what: "lane simulator masses".into(),
@@ -526,9 +520,7 @@ impl LaneSim {
         // as SeatSim::process_block: the floor acceleration linear in the sample
         let slope = (a - a0) / dt;
         let acc = move |tau: f64| a0 + slope * tau;
-        let LaneVars {
-            y, stuck, sign, ..
-        } = self.v;
+        let LaneVars { y, stuck, sign, .. } = self.v;
         let modes = Modes::of(stuck);
         // friction force while slipping, as Plant::deriv
         let ff = if p.has_fc { neg(p.fc) * sign } else { ZERO };
@@ -678,12 +670,7 @@ impl PlantLanes {
             if modes.none_stuck {
                 return [y[1], a1, ZERO, ZERO];
             }
-            [
-                stuck.blend(ZERO, y[1]),
-                stuck.blend(ZERO, a1),
-                ZERO,
-                ZERO,
-            ]
+            [stuck.blend(ZERO, y[1]), stuck.blend(ZERO, a1), ZERO, ZERO]
         }
     }
 }
