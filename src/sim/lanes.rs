@@ -36,7 +36,7 @@ use wide::{f64x4, CmpGt, CmpLe, CmpLt};
 /// chains, so the out-of-order core overlaps their dependency chains (one
 /// RK4 step is a chain of four derivative evaluations, each with a square
 /// root and a division for the QZS spring).
-const G: usize = 1;
+const G: usize = 2;
 
 /// Lanes of one [`LaneSim`]: masses advanced together.
 pub const LANES: usize = 4 * G;
