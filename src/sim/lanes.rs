@@ -84,9 +84,10 @@ impl V {
     fn cmp_le(self, o: V) -> V {
         self.map2(o, |a, b| a.cmp_le(b))
     }
+    /// Lane-wise larger value (either for equal or NaN operands).
     #[inline(always)]
-    fn max(self, o: V) -> V {
-        self.map2(o, |a, b| a.max(b))
+    fn fast_max(self, o: V) -> V {
+        self.map2(o, |a, b| a.fast_max(b))
     }
     #[inline(always)]
     fn abs(self) -> V {
@@ -219,19 +220,22 @@ impl StageLanes {
     /// Plant::stop_event dismisses both stops of this stage by the Hermite
     /// bound for the step `h` from `(z0, v0)` to `(z1, v1)`, or the stage has
     /// no stops; and no stop is touched at the end (mask).
+    ///
+    /// The scalar test is `max(d0, d1) + 0.15 (|m0| + |m1|) <= 0` per stop
+    /// with `d = s (zg - bound)`, `m = s v h` and `s = ±1`: multiplying by
+    /// ±1 only sets the sign, so `|m|` is `|v h|` for both stops and the
+    /// lower stop's `d` is `lo - zg` (equal but for the sign of a zero,
+    /// which cannot change the comparison). For a non-finite end state the
+    /// result does not matter: the runaway test rejects the lane.
     #[inline(always)]
     fn far_from_stops(&self, z0: V, v0: V, z1: V, v1: V, h: f64) -> V {
         let (zg0, zg1) = (self.zs + z0, self.zs + z1);
         let h = V::splat(h);
-        let one = V::splat(1.0);
-        let far = |bound: V, s: V| {
-            let (d0, d1) = (s * (zg0 - bound), s * (zg1 - bound));
-            let (m0, m1) = (s * v0 * h, s * v1 * h);
-            (d0.max(d1) + V::splat(0.15) * (m0.abs() + m1.abs())).cmp_le(ZERO)
-        };
-        let both = far(self.up, one) & far(self.lo, neg(one));
+        let m = V::splat(0.15) * ((v0 * h).abs() + (v1 * h).abs());
+        let far_up = ((zg0 - self.up).fast_max(zg1 - self.up) + m).cmp_le(ZERO);
+        let far_lo = ((self.lo - zg0).fast_max(self.lo - zg1) + m).cmp_le(ZERO);
         let touched = zg1.cmp_gt(self.up) | zg1.cmp_lt(self.lo);
-        (both | !self.stops) & !touched
+        ((far_up & far_lo) | !self.stops) & !touched
     }
 }
 
@@ -582,20 +586,35 @@ impl LaneSim {
         // free), Core::check (largest displacement) in the plain lanes
         let v = &mut self.v;
         let dtv = V::splat(dt);
-        v.y = std::array::from_fn(|k| plain.blend(yn[k], y[k]));
-        v.t = plain.blend(v.t + dtv, v.t);
-        v.sim_time = plain.blend(v.sim_time + dtv, v.sim_time);
-        v.stuck_time = (plain & stuck).blend(v.stuck_time + dtv, v.stuck_time);
-        v.steps = plain.blend(v.steps + V::splat(1.0), v.steps);
+        let all = (1u32 << n) - 1;
+        let plain_bits = plain.move_mask() & all;
         let stages = if p.two_dof { 2 } else { 1 };
-        for i in 0..stages {
-            let zabs = yn[2 * i].abs();
-            let m = &mut v.max_disp[i];
-            *m = (plain & zabs.cmp_gt(*m)).blend(zabs, *m);
+        if plain_bits == all {
+            // every lane in use plain (the unused lanes follow along)
+            v.y = yn;
+            v.t = v.t + dtv;
+            v.sim_time = v.sim_time + dtv;
+            v.stuck_time = stuck.blend(v.stuck_time + dtv, v.stuck_time);
+            v.steps = v.steps + V::splat(1.0);
+            for i in 0..stages {
+                let zabs = yn[2 * i].abs();
+                let m = &mut v.max_disp[i];
+                *m = zabs.cmp_gt(*m).blend(zabs, *m);
+            }
+        } else {
+            v.y = std::array::from_fn(|k| plain.blend(yn[k], y[k]));
+            v.t = plain.blend(v.t + dtv, v.t);
+            v.sim_time = plain.blend(v.sim_time + dtv, v.sim_time);
+            v.stuck_time = (plain & stuck).blend(v.stuck_time + dtv, v.stuck_time);
+            v.steps = plain.blend(v.steps + V::splat(1.0), v.steps);
+            for i in 0..stages {
+                let zabs = yn[2 * i].abs();
+                let m = &mut v.max_disp[i];
+                *m = (plain & zabs.cmp_gt(*m)).blend(zabs, *m);
+            }
         }
         let mut acc_out = acc_out.to_array();
-        let all = (1u32 << n) - 1;
-        let plain = plain.move_mask() & all;
+        let plain = plain_bits;
         if plain != all {
             // the rest: the scalar integrator from the unchanged state
             for l in (0..n).filter(|l| plain & (1 << l) == 0) {
