@@ -2,11 +2,14 @@
 //! every operator mass, evaluated per ISO 2631-1 and 2002/44/EC.
 //!
 //! One pass over the source: each block goes to the floor analysis and, in
-//! parallel (rayon), to one job per (seat, mass). A job owns its simulator
-//! ([`SeatSim`]), a DC-blocking high-pass, scratch buffers and a seat-top
-//! [`AnalysisSink`], so memory is bounded by the block size times the number
-//! of jobs and never by the record length. Results do not depend on the
-//! thread count: each job is sequential in time and jobs are independent.
+//! parallel (rayon), DC-blocked once, to one group per seat option and up
+//! to [`LANES`] masses. A group owns a [`LaneSim`] (its masses advanced as
+//! SIMD lanes, bit-identical to one [`SeatSim`] per mass), two output
+//! buffers and one seat-top [`AnalysisSink`] per mass; the seat tops of
+//! block k - 1 are analysed (one task per mass) while block k is simulated.
+//! Memory is bounded by the block size times the number of masses and never
+//! by the record length. Results do not depend on the thread count: each
+//! simulation and each sink is sequential in time and they are independent.
 //!
 //! The seat models are vertical. Seat-top x and y are taken from the floor
 //! (stated in every result's notes); the daily A(8) is still the highest of

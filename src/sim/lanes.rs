@@ -24,8 +24,19 @@
 //! bit-identical to a [`SeatSim`] of its mass: tests/lanes.rs compares
 //! them bit for bit over farm-track input for every preset.
 //!
-//! Speed (16 Dec 2026, x86-64 baseline SSE2, one core, 1 h of farm-track
-//! input): see BENCHMARKS.md.
+//! The lanes are `[f64x4; 2]` (8 masses; `wide`, safe SSE2 code on the
+//! x86-64 baseline, two `f64x2` per `f64x4`): two independent chains, so
+//! the out-of-order core overlaps their square roots and divisions.
+//!
+//! Speed (16 Dec 2026, x86-64 baseline build, one core of the shared 2-core
+//! machine, 10 min of 500 Hz farm-track input, 7 masses 55-105 kg per
+//! model, minimum of 3 runs; `SeatSim` one mass after the other vs one
+//! `LaneSim`): qzs 0.160 s -> 0.067 s (2.4x), damped-qzs 0.160 s -> 0.066 s
+//! (2.4x), stock-foam 0.145 s -> 0.111 s (1.3x: at 105 kg its slipping
+//! regime needs two sub-steps per sample, so that lane runs scalar),
+//! universal 0.091 s -> 0.051 s (1.8x). 98-99 % of lane steps are plain;
+//! the rest are the stick-slip and end-stop events, located by the scalar
+//! code.
 
 use super::{Mode, Real, SeatSim, SimStats, SpringLaw, SpringRt, StageRt, RUNAWAY_VELOCITY_M_S};
 use crate::error::{Error, Result};
