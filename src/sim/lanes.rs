@@ -292,8 +292,22 @@ struct LaneVars {
 }
 
 /// Streaming simulation of one seat model at up to [`LANES`] operator
-/// masses at once, bit-identical to one [`SeatSim`] per mass (see the module
-/// documentation). Memory is constant, as for [`SeatSim`].
+/// masses at once, bit-identical to one [`SeatSim`] per mass. Memory is
+/// constant, as for [`SeatSim`].
+///
+/// Each input sample, every lane in a plain state (stops free, one RK4
+/// sub-step per sample in its friction mode) takes its step in one
+/// lane-wise RK4 of paper eqs. (1), (2), (6) (`wide::f64x4` x 2, the scalar
+/// arithmetic in the same order); the step is kept where the scalar
+/// integrator would have found no event in it (every end stop dismissed by
+/// its Hermite bound, the slipping velocity keeping its sign, the stuck
+/// stage's required friction within `F_c`, eq. (7), no runaway). Every
+/// other lane step is the scalar one from the unchanged state, so events
+/// are located as in [`SeatSim`]. Measured (one core, 10 min of 500 Hz
+/// farm-track input, 7 masses): 2.4x the throughput of seven `SeatSim`s for
+/// qzs and damped-qzs, 1.8x universal, 1.3x stock-foam (whose 105 kg lane
+/// needs two sub-steps while slipping and runs scalar); tests/lanes.rs
+/// checks the bits for every preset.
 #[derive(Debug, Clone)]
 pub struct LaneSim {
     sims: Vec<SeatSim>,
