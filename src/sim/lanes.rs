@@ -5,9 +5,9 @@
 //! operator mass) over the same cab-floor record. Each input sample, every
 //! lane in a *plain* state takes its step in one lane-wise RK4 (paper eqs.
 //! (1), (2), (6): the same equations of motion as [`SeatSim`], evaluated for
-//! all lanes at once in `[f64; LANES]` arrays that the compiler turns into
-//! SIMD instructions). A lane is plain when the scalar integrator would
-//! take exactly one sub-step with no event for it:
+//! all lanes at once in SIMD vectors, branches as lane-wise selects). A
+//! lane is plain when the scalar integrator would take exactly one
+//! sub-step with no event for it:
 //!
 //! * before the step: no end stop pushing or touched, and the step of its
 //!   regime (stuck or slipping, stops free) is at least the sample interval;
@@ -20,7 +20,8 @@
 //! Any other lane is integrated by the scalar [`Core::step`] from its
 //! unchanged state, so events are located exactly as in [`SeatSim`]. The
 //! lane arithmetic is the scalar arithmetic in the same order (Rust never
-//! fuses or reassociates floating-point operations), so every lane is
+//! fuses or reassociates floating-point operations; the spring laws are one
+//! generic implementation for both, [`super::SpringLaw`]), so every lane is
 //! bit-identical to a [`SeatSim`] of its mass: tests/lanes.rs compares
 //! them bit for bit over farm-track input for every preset.
 //!
