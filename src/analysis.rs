@@ -943,11 +943,15 @@ pub fn analyze_source(
 }
 
 /// Blocks circulating between the reader thread and the weighting thread.
-const IN_FLIGHT: usize = 4;
+/// Eight (of 8192 rows) let the reader run ahead through the weighting
+/// thread's slower blocks: on the 8-hour 1 kHz log (reader-bound) the whole
+/// path took 2.01 s with 4, 1.74 s with 8, 1.75 s with 12 or 16, peak RSS
+/// 11, 12, 14 and 15 MB (BENCHMARKS.md).
+const IN_FLIGHT: usize = 8;
 
 /// [`analyze_source`] with the source read on its own thread (IIR method):
 /// parsing a CSV and weighting overlap, so the whole path runs at the speed of
-/// the slower of the two instead of their sum. Four blocks circulate between
+/// the slower of the two instead of their sum. Eight blocks circulate between
 /// the threads ([`IN_FLIGHT`]); memory stays bounded. Same results as [`analyze_source`] to
 /// the bit (the same blocks reach the same sink in the same order).
 ///
