@@ -1167,6 +1167,13 @@ mod tests {
             regular_prefix(&rows(&[0.0, 0.001, 0.0020099]), None, step),
             3
         );
+        // between 0.99 % and 1 % off: not clearly regular, the exact test passes it
+        for late in [1.00995e-3, 0.99005e-3] {
+            assert_eq!(
+                regular_prefix(&rows(&[0.0, 0.001, 0.001 + late]), None, step),
+                3
+            );
+        }
         // exactly at the tolerance: the exact test decides, as per row
         let edge = 0.001 + 0.001 * (1.0 + JITTER_TOLERANCE);
         let per_row = ((edge - 0.001 - step) / step).abs() > JITTER_TOLERANCE;

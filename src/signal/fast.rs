@@ -1006,7 +1006,7 @@ mod tests {
                                 line.push('\t');
                             }
                         }
-                        let quirk = if odd { next(9) } else { 99 };
+                        let quirk = if odd { next(10) } else { 99 };
                         match quirk {
                             0 => line.push('+'),
                             1 => line.push(' '),
@@ -1031,6 +1031,8 @@ mod tests {
                             6 if c == ncol - 1 => line.push_str(&sep),
                             7 if c == ncol - 1 => line.push_str(&format!("{sep}x")),
                             8 => line.clear(),
+                            // a CR that does not end the line
+                            9 if c == ncol - 1 => line.push_str("\r5"),
                             _ => {}
                         }
                     }
