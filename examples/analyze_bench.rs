@@ -21,12 +21,12 @@
 
 #[path = "bench_util/mod.rs"]
 mod bench_util;
-use bench_util::{children_cpu_s, noise, self_cpu_s, vm_hwm_kb, write_log};
+use bench_util::{children_cpu_s, noise, parse_all, vm_hwm_kb, write_log};
 use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
 use wbv::analysis::{analyze_source, AnalysisOptions};
-use wbv::signal::{Block, CsvOptions, CsvSource, Record, RowParser, Source};
+use wbv::signal::{Record, RowParser};
 
 /// One run of a `wbv analyze` binary: wall s, CPU s, peak RSS MB, JSON.
 fn run_wbv(bin: &Path, log: &Path) -> (f64, f64, f64, serde_json::Value) {
@@ -59,22 +59,6 @@ fn run_wbv(bin: &Path, log: &Path) -> (f64, f64, f64, serde_json::Value) {
     assert!(status.success(), "{} analyze failed", bin.display());
     let json = serde_json::from_str(&reader.join().unwrap().unwrap()).expect("json");
     (wall, cpu, hwm as f64 / 1024.0, json)
-}
-
-/// Parse a whole log with one row parser: (wall s, CPU s, rows, checksum).
-fn parse_all(path: &Path, parser: RowParser) -> (f64, f64, u64, f64) {
-    let c0 = self_cpu_s();
-    let t = Instant::now();
-    let file = std::fs::File::open(path).unwrap();
-    let mut src = CsvSource::from_reader_with(path, Box::new(file), &CsvOptions::default(), parser)
-        .expect("open");
-    let mut b = Block::default();
-    let (mut n, mut sum) = (0u64, 0.0);
-    while src.next_block(&mut b).expect("parse") {
-        n += b.len() as u64;
-        sum += b.channels[2].iter().sum::<f64>();
-    }
-    (t.elapsed().as_secs_f64(), self_cpu_s() - c0, n, sum)
 }
 
 /// Rewrite the comma log with another delimiter (and decimal commas).

@@ -11,25 +11,9 @@
 
 #[path = "bench_util/mod.rs"]
 mod bench_util;
-use bench_util::self_cpu_s;
+use bench_util::parse_all;
 use std::path::Path;
-use std::time::Instant;
-use wbv::signal::{Block, CsvOptions, CsvSource, RowParser, Source};
-
-fn parse_all(path: &Path, parser: RowParser) -> (f64, f64, u64, f64) {
-    let c0 = self_cpu_s();
-    let t = Instant::now();
-    let file = std::fs::File::open(path).expect("open");
-    let mut src = CsvSource::from_reader_with(path, Box::new(file), &CsvOptions::default(), parser)
-        .expect("header");
-    let mut b = Block::default();
-    let (mut n, mut sum) = (0u64, 0.0);
-    while src.next_block(&mut b).expect("parse") {
-        n += b.len() as u64;
-        sum += b.channels[2].iter().sum::<f64>();
-    }
-    (t.elapsed().as_secs_f64(), self_cpu_s() - c0, n, sum)
-}
+use wbv::signal::RowParser;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();

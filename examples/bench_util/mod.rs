@@ -79,3 +79,21 @@ pub fn write_log(path: &Path, seconds: f64, fs: f64) -> std::io::Result<u64> {
     w.flush()?;
     Ok(n)
 }
+
+/// Read a whole log with one row parser, in this process: (wall s, CPU s,
+/// rows, sum of z as a checksum).
+pub fn parse_all(path: &Path, parser: wbv::signal::RowParser) -> (f64, f64, u64, f64) {
+    use wbv::signal::{Block, CsvOptions, CsvSource, Source};
+    let c0 = self_cpu_s();
+    let t = std::time::Instant::now();
+    let file = std::fs::File::open(path).expect("open log");
+    let mut src = CsvSource::from_reader_with(path, Box::new(file), &CsvOptions::default(), parser)
+        .expect("header");
+    let mut b = Block::default();
+    let (mut n, mut sum) = (0u64, 0.0);
+    while src.next_block(&mut b).expect("parse") {
+        n += b.len() as u64;
+        sum += b.channels[2].iter().sum::<f64>();
+    }
+    (t.elapsed().as_secs_f64(), self_cpu_s() - c0, n, sum)
+}
