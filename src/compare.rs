@@ -322,12 +322,16 @@ impl SeatTop {
     }
 }
 
-/// Analyse the previous block of every group (`len` samples from `start`),
-/// one task per mass.
-fn analyse_prev<'s>(s: &rayon::Scope<'s>, groups: &'s mut [Group], len: usize, start: u64) {
-    for g in groups {
-        let prev = &g.prev;
-        for (l, top) in g.tops.iter_mut().enumerate() {
+/// Analyse the previous block of every group (its seat-top z, lane-major,
+/// `len` samples from `start`, and its masses' sinks), one task per mass.
+fn analyse_prev<'s>(
+    s: &rayon::Scope<'s>,
+    groups: impl IntoIterator<Item = (&'s [f64], &'s mut [SeatTop])>,
+    len: usize,
+    start: u64,
+) {
+    for (prev, tops) in groups {
+        for (l, top) in tops.iter_mut().enumerate() {
             let z = &prev[l * len..(l + 1) * len];
             s.spawn(move |_| top.push(z, start));
         }
@@ -767,7 +771,7 @@ fn stream(
                     ..
                 } = g;
                 sims.push((sim, out));
-                rest.push((prev, tops));
+                rest.push((&prev[..], &mut tops[..]));
             }
             for ((sim, out), r) in sims.into_iter().zip(simulated.iter_mut()) {
                 s.spawn(move |_| {
@@ -777,13 +781,7 @@ fn stream(
                 });
             }
             if let Some((len, start)) = pending {
-                for (prev, tops) in rest {
-                    let prev = &*prev;
-                    for (l, top) in tops.iter_mut().enumerate() {
-                        let z = &prev[l * len..(l + 1) * len];
-                        s.spawn(move |_| top.push(z, start));
-                    }
-                }
+                analyse_prev(s, rest, len, start);
             }
             floor_sink.push(&block);
             source.next_block(&mut next)
@@ -800,7 +798,10 @@ fn stream(
         }
     }
     if let Some((len, start)) = pending {
-        rayon::scope(|s| analyse_prev(s, groups, len, start));
+        rayon::scope(|s| {
+            let groups = groups.iter_mut().map(|g| (&g.prev[..], &mut g.tops[..]));
+            analyse_prev(s, groups, len, start)
+        });
     }
     Ok(())
 }
