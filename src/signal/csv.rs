@@ -1081,11 +1081,7 @@ impl Source for CsvSource {
                         continue;
                     }
                     let dt = t - tp;
-                    // a step well inside the tolerance passes without the
-                    // division (the exact test decides everything near the edge)
-                    let clearly_regular =
-                        (dt - self.step).abs() <= 0.99 * JITTER_TOLERANCE * self.step;
-                    if !clearly_regular && ((dt - self.step) / self.step).abs() > JITTER_TOLERANCE {
+                    if off_step(dt, self.step) {
                         return Err(self
                             .parse_err(
                                 line,
@@ -1117,19 +1113,26 @@ impl Source for CsvSource {
     }
 }
 
+/// A time step `dt` off the nominal `step` by more than
+/// [`JITTER_TOLERANCE`] (relative). A step well inside the tolerance passes
+/// without the division; the exact test decides everything near the edge.
+#[inline(always)]
+fn off_step(dt: f64, step: f64) -> bool {
+    let clearly_regular = (dt - step).abs() <= 0.99 * JITTER_TOLERANCE * step;
+    !clearly_regular && ((dt - step) / step).abs() > JITTER_TOLERANCE
+}
+
 /// How many rows from the start of `rows` pass the time checks of
 /// [`CsvSource::next_block`] without resampling (strictly increasing, step
-/// within [`JITTER_TOLERANCE`] of `step`), after a row at `prev` (none: the
-/// first row passes unchecked). The same comparisons, so the first row it
-/// stops at is the one the per-row path refuses.
+/// within [`JITTER_TOLERANCE`] of `step`, [`off_step`]), after a row at
+/// `prev` (none: the first row passes unchecked). The same comparisons as the
+/// per-row path, so the first row it stops at is the one that path refuses.
 fn regular_prefix(rows: &[Row], prev: Option<f64>, step: f64) -> usize {
     let mut tp = prev;
     for (k, r) in rows.iter().enumerate() {
         let t = r.1;
         if let Some(tp) = tp {
-            let dt = t - tp;
-            let clearly_regular = (dt - step).abs() <= 0.99 * JITTER_TOLERANCE * step;
-            if t <= tp || (!clearly_regular && ((dt - step) / step).abs() > JITTER_TOLERANCE) {
+            if t <= tp || off_step(t - tp, step) {
                 return k;
             }
         }
