@@ -912,6 +912,16 @@ mod tests {
         }
     }
 
+    /// Uniform-ish integers below `m` from an xorshift64 generator.
+    fn xorshift(mut st: u64) -> impl FnMut(u64) -> u64 {
+        move |m| {
+            st ^= st << 13;
+            st ^= st >> 7;
+            st ^= st << 17;
+            st % m
+        }
+    }
+
     #[test]
     fn eight_at_a_time_equals_digit_by_digit() {
         let p = FastRow {
@@ -919,13 +929,7 @@ mod tests {
             delim: Some(b';'),
             ..plain()
         };
-        let mut st = 0x9E37_79B9_7F4A_7C15u64;
-        let mut next = |m: u64| {
-            st ^= st << 13;
-            st ^= st >> 7;
-            st ^= st << 17;
-            st % m
-        };
+        let mut next = xorshift(0x9E37_79B9_7F4A_7C15u64);
         let ends = [";", " ", "\t", "", "x", ".", ",", "e5", "/", ":"];
         for _ in 0..200_000 {
             let mut t = String::new();
@@ -960,13 +964,7 @@ mod tests {
     /// accepts every plain row (so the comparison is not vacuous).
     #[test]
     fn straight_line_path_equals_the_byte_by_byte_scan() {
-        let mut st = 0x2545_F491_4F6C_DD1Du64;
-        let mut next = |m: u64| {
-            st ^= st << 13;
-            st ^= st >> 7;
-            st ^= st << 17;
-            st % m
-        };
+        let mut next = xorshift(0x2545_F491_4F6C_DD1Du64);
         let layouts = [
             (Some(b','), false),
             (Some(b';'), true),
