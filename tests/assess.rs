@@ -868,49 +868,44 @@ fn pdf_words_stay_in_the_margins_and_colours_are_valid() {
     let pdf = std::fs::read(rep.join("report.pdf")).unwrap();
     // colours: `r g b rg` / `RG` operands in 0..=1 (content streams are not compressed)
     let text = String::from_utf8_lossy(&pdf);
-    let mut colours = 0;
     let toks: Vec<&str> = text.split_ascii_whitespace().collect();
-    for (i, t) in toks.iter().enumerate() {
-        if (*t == "rg" || *t == "RG") && i >= 3 {
-            let c: Vec<f64> = toks[i - 3..i]
-                .iter()
-                .filter_map(|v| v.parse().ok())
-                .collect();
-            if c.len() == 3 {
-                colours += 1;
-                assert!(
-                    c.iter().all(|v| (0.0..=1.0).contains(v)),
-                    "colour {c:?} {t}"
-                );
-            }
-        }
+    // the numeric operands of every `op` with `n` of them
+    let operands = |op: &str, n: usize| -> Vec<Vec<f64>> {
+        toks.iter()
+            .enumerate()
+            .filter(|&(i, t)| *t == op && i >= n)
+            .map(|(i, _)| {
+                toks[i - n..i]
+                    .iter()
+                    .filter_map(|v| v.parse().ok())
+                    .collect::<Vec<f64>>()
+            })
+            .filter(|v| v.len() == n)
+            .collect()
+    };
+    let mut colours = 0;
+    for c in operands("rg", 3).into_iter().chain(operands("RG", 3)) {
+        colours += 1;
+        assert!(c.iter().all(|v| (0.0..=1.0).contains(v)), "colour {c:?}");
     }
     assert!(colours > 50, "only {colours} colours found");
     // every text starts inside the margins, also text a viewer would clip
     // (poppler's bounding boxes below only see what is on the page):
     // `a b c d x y Tm` operands
     let mut starts = 0;
-    for (i, t) in toks.iter().enumerate() {
-        if *t == "Tm" && i >= 6 {
-            let m: Vec<f64> = toks[i - 6..i]
-                .iter()
-                .filter_map(|v| v.parse().ok())
-                .collect();
-            if m.len() == 6 {
-                starts += 1;
-                let (x, y) = (m[4], m[5]);
-                let horizontal = m[0] == 1.0;
-                assert!(
-                    (0.0..=841.89).contains(&y)
-                        && if horizontal {
-                            (45.0 - 0.5..=595.28 - 45.0 + 0.5).contains(&x)
-                        } else {
-                            (0.0..=595.28).contains(&x)
-                        },
-                    "text matrix {m:?}: starts outside the margins"
-                );
-            }
-        }
+    for m in operands("Tm", 6) {
+        starts += 1;
+        let (x, y) = (m[4], m[5]);
+        let horizontal = m[0] == 1.0;
+        assert!(
+            (0.0..=841.89).contains(&y)
+                && if horizontal {
+                    (45.0 - 0.5..=595.28 - 45.0 + 0.5).contains(&x)
+                } else {
+                    (0.0..=595.28).contains(&x)
+                },
+            "text matrix {m:?}: starts outside the margins"
+        );
     }
     assert!(starts > 500, "only {starts} text positions found");
     let Some(()) = tool_or_skip("pdftotext", "poppler-utils", "pdf layout") else {
