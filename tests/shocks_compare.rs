@@ -176,6 +176,10 @@ fn below_160_hz_the_seat_results_say_iso2631_5_was_not_evaluated() {
     assert!(wbv::report::compare::compare_table(&low).contains(why));
     let json = serde_json::to_value(&low).unwrap();
     assert!(json["results"][0]["iso2631_5"].is_null());
+    // exactly 160 Hz: the 80 Hz low-pass sits at Nyquist, not below it
+    let edge = run(wbv::metrics::iso2631_5::MIN_SAMPLE_RATE_HZ);
+    assert!(edge.results.iter().all(|r| r.iso2631_5.is_none()));
+    assert!(edge.shocks.not_evaluated.is_some());
     let ok = run(500.0);
     assert!(ok.results.iter().all(|r| r.iso2631_5.is_some()));
     assert!(ok.shocks.not_evaluated.is_none());
