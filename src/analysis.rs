@@ -15,6 +15,7 @@ use crate::error::{Error, Result};
 use crate::exposure::{
     self, AxisExposureInput, CombinationRule, Exposure, Limits, Operation, K_COMFORT, K_HEALTH,
 };
+use crate::handoff::{Handoff, Next};
 use crate::metrics::comfort::{Comfort, Point};
 use crate::metrics::iso2631_5::{self, AnnexC, ShockAccumulator, ShockDose, SpinePlan};
 use crate::metrics::msdv::{Msdv, MsdvAccumulator};
@@ -952,8 +953,11 @@ const IN_FLIGHT: usize = 8;
 /// [`analyze_source`] with the source read on its own thread (IIR method):
 /// parsing a CSV and weighting overlap, so the whole path runs at the speed of
 /// the slower of the two instead of their sum. Eight blocks circulate between
-/// the threads ([`IN_FLIGHT`]); memory stays bounded. Same results as [`analyze_source`] to
-/// the bit (the same blocks reach the same sink in the same order).
+/// the threads ([`IN_FLIGHT`]); memory stays bounded. While no block is
+/// ready the weighting thread runs work the source offers ([`Source::lend_hands`]:
+/// pieces of the log reader's slabs, [`crate::handoff`]), so the two cores share
+/// the parsing. Same results as [`analyze_source`] to the bit (the same blocks
+/// reach the same sink in the same order).
 ///
 /// # Errors
 /// As [`analyze_source`].
@@ -969,38 +973,64 @@ pub fn analyze_source_threaded(
     let present = source.axes();
     let label = source.label();
     let mut sink = AnalysisSink::new(fs, present, opts)?;
-    let (full_tx, full_rx) = std::sync::mpsc::sync_channel::<Result<Block>>(IN_FLIGHT);
+    let full = std::sync::Arc::new(Handoff::<Result<Block>>::new(IN_FLIGHT));
     let (free_tx, free_rx) = std::sync::mpsc::channel::<Block>();
     for _ in 0..IN_FLIGHT {
         free_tx.send(Block::new(present)).expect("receiver alive");
     }
+    // the weighting thread parses pieces of the reader's slabs while it has
+    // no block to weight (crate::handoff)
+    source.lend_hands(full.clone());
     std::thread::scope(|scope| {
+        let reader = full.clone();
         scope.spawn(move || {
+            // the weighting thread ends at End, however the reader stops
+            struct Finish<'a>(&'a Handoff<Result<Block>>);
+            impl Drop for Finish<'_> {
+                fn drop(&mut self) {
+                    self.0.finish();
+                }
+            }
+            let _finish = Finish(&reader);
             while let Ok(mut b) = free_rx.recv() {
                 match source.next_block(&mut b) {
                     Ok(true) => {
-                        if full_tx.send(Ok(b)).is_err() {
+                        if reader.push(Ok(b)).is_err() {
                             break;
                         }
                     }
                     Ok(false) => break,
                     Err(e) => {
-                        let _ = full_tx.send(Err(e));
+                        let _ = reader.push(Err(e));
                         break;
                     }
                 }
             }
         });
-        // both channel ends owned here drop when this closure returns, so the
-        // reader thread stops even when we return early with an error
-        let free_tx = free_tx;
-        for item in full_rx {
-            let b = item?;
-            sink.push(&b);
-            if let Some(p) = progress {
-                p(sink.samples());
+        // the free channel's sender drops when this closure returns, and the
+        // queue is abandoned, so the reader thread stops even when we return
+        // early with an error
+        struct Abandon<'a>(&'a Handoff<Result<Block>>);
+        impl Drop for Abandon<'_> {
+            fn drop(&mut self) {
+                self.0.abandon();
             }
-            let _ = free_tx.send(b);
+        }
+        let _abandon = Abandon(&full);
+        let free_tx = free_tx;
+        loop {
+            match full.next() {
+                Next::Item(item) => {
+                    let b = item?;
+                    sink.push(&b);
+                    if let Some(p) = progress {
+                        p(sink.samples());
+                    }
+                    let _ = free_tx.send(b);
+                }
+                Next::Task(task) => task(),
+                Next::End => break,
+            }
         }
         Ok::<(), Error>(())
     })?;

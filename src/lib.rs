@@ -42,6 +42,7 @@ pub mod error;
 pub mod exposure;
 pub mod fleet;
 pub mod fleet_batch;
+pub mod handoff;
 pub mod metrics;
 pub mod output;
 pub mod presets;

@@ -371,3 +371,90 @@ fn the_table_names_the_method_and_running_rms() {
         assert!(t.contains("running r.m.s. linear tau = 1 s"), "{t}");
     }
 }
+
+/// A 1 kHz t,x,y,z log of `secs` seconds with `odd` lines in place of the
+/// given data rows (`#` comments go in before them).
+fn big_log(path: &std::path::Path, secs: f64, odd: &[(usize, &str)]) {
+    use std::fmt::Write;
+    let fs = 1000.0;
+    let [x, y, z] = [1, 2, 3].map(|k| noise(fs, secs, SEED + 20 + k));
+    let mut s = String::from("time_s,ax_m_s2,ay_m_s2,az_m_s2\n");
+    for i in 0..z.len() {
+        if let Some((_, l)) = odd.iter().find(|(r, _)| *r == i) {
+            s.push_str(l);
+            s.push('\n');
+            if !l.starts_with('#') {
+                continue;
+            }
+        }
+        writeln!(
+            s,
+            "{:.3},{:.5},{:.5},{:.5}",
+            i as f64 / fs,
+            x[i],
+            y[i],
+            9.81 + z[i]
+        )
+        .unwrap();
+    }
+    std::fs::write(path, s).unwrap();
+}
+
+#[test]
+fn the_weighting_thread_parsing_slab_pieces_changes_nothing() {
+    // wbv analyze's path (threaded, the weighting thread parsing pieces of
+    // the reader's slabs while idle) against one thread with no hands lent:
+    // the same analysis to the bit, and the same error, on a log long
+    // enough for many shared slabs, with odd lines in it
+    let dir = tempfile::tempdir().unwrap();
+    let o = AnalysisOptions::default();
+    // (a time stamp going back is found after the fast parser accepted the
+    // row, so its line number is the one the shared piece reported)
+    type Case<'a> = (&'a str, &'a [(usize, &'a str)], &'a str);
+    let cases: [Case; 4] = [
+        ("plain", &[], ""),
+        (
+            "odd",
+            &[(70_000, "# a comment"), (150_001, "150.001,1e-3,0,9.81")],
+            "",
+        ),
+        ("bad", &[(200_000, "200.000,0.1,x,9.81")], ":200002:"),
+        (
+            "backwards",
+            &[(250_000, "249.000,0.1,0.1,9.81")],
+            ":250002:",
+        ),
+    ];
+    for (name, odd, line) in cases {
+        let p = dir.path().join(format!("{name}.csv"));
+        big_log(&p, 300.0, odd);
+        let csv = wbv::signal::CsvOptions::default();
+        let mut one = wbv::signal::CsvSource::open(&p, &csv).unwrap();
+        let a = analyze_source(&mut one, &o, None);
+        let mut two = wbv::signal::CsvSource::open(&p, &csv).unwrap();
+        let b = wbv::analysis::analyze_csv(&mut two, &o, None);
+        assert_eq!(one.pieces_offered(), 0, "{name}: no hands lent");
+        assert!(
+            two.pieces_offered() > 20,
+            "{name}: {} pieces",
+            two.pieces_offered()
+        );
+        match (a, b) {
+            (Ok(mut a), Ok(b)) => {
+                a.input.notes.extend(one.reading_notes());
+                a.input.columns = one.columns();
+                assert_eq!(a, b, "{name}");
+                assert_eq!(b.input.samples, 300_000, "{name}");
+                assert!(line.is_empty(), "{name}: no error");
+            }
+            (Err(a), Err(b)) => {
+                assert_eq!(a.to_string(), b.to_string(), "{name}");
+                assert!(
+                    !line.is_empty() && b.to_string().contains(line),
+                    "{name}: {b}"
+                );
+            }
+            (a, b) => panic!("{name}: {:?} vs {:?}", a.err(), b.err()),
+        }
+    }
+}

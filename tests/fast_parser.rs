@@ -6,9 +6,9 @@
 //! and located alike. Odd lines (exponents, quotes, NaN, empty cells,
 //! comments, blank lines, values beyond the bound) are placed after the
 //! look-ahead so the fused parser is running when it meets them.
-//! `RowParser::FusedParallel` (the second half of every
-//! buffered slab parsed on a helper thread) must give the same again, with
-//! the odd line in either half.
+//! `RowParser::FusedParallel` (the back half of every large buffered slab
+//! parsed in pieces on a helper thread) must give the same again, with the
+//! odd line in either half.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -328,7 +328,7 @@ fn odd_lines_mid_file_give_the_same_rows_or_the_same_error() {
     for (name, d, comma) in layouts() {
         for time in [false, true] {
             // after the look-ahead (1024 rows), the buffered slab is rows
-            // 1024..4000: row 3000 is in its second half (parsed on the
+            // 1024..4000: row 3000 is in its back half (parsed on the
             // helper thread by `RowParser::FusedParallel`), row 1500 in the first
             // with the unused column (byte-by-byte scan), and without it,
             // CR LF (straight-line path; odd lines then have an extra cell)

@@ -33,12 +33,13 @@
 //! gap filled is reported ([`GapSummary`]).
 
 use super::encoding;
-use super::fast::{FastRow, RowParser, SlabParser};
+use super::fast::{FastRow, RowParser};
 #[cfg(test)]
 use super::layout::HeaderKind;
 use super::layout::{line_err, split, Delimiter, Layout, Origin, TimeColumn};
 use super::lines::{parse_f64, LineReader};
 use super::plausible::{gravity_check, GravityStats};
+use super::slabs::SlabParser;
 use super::time::{parse_datetime, parse_time_of_day, TimeFormat, TimeUnit};
 use super::{Block, Source, DEFAULT_BLOCK_LEN};
 use crate::error::{Error, Fix, Result};
@@ -350,13 +351,16 @@ pub struct CsvSource {
     /// The fused row parser for the common case ([`super::fast`]).
     fast: Option<FastRow>,
     /// Rows parsed a slab at a time by the fused parser, not yet emitted
-    /// (from `bulk_pos` on), and scratch space for the second half.
+    /// (from `bulk_pos` on).
     bulk: Vec<Row>,
     bulk_pos: usize,
-    /// Parses the buffered lines a slab at a time, in two halves at once.
+    /// Parses the buffered lines a slab at a time, pieces of it on other
+    /// hands when lent ([`SlabParser`]).
     slabs: Option<SlabParser>,
     /// The slab parser may use its helper thread ([`RowParser::FusedParallel`]).
     parallel_slabs: bool,
+    /// Hands lent by the consumer ([`Source::lend_hands`]).
+    hands: Option<std::sync::Arc<dyn crate::handoff::SpareHands>>,
 }
 
 impl std::fmt::Debug for CsvSource {
@@ -443,6 +447,7 @@ impl CsvSource {
             bulk_pos: 0,
             slabs: None,
             parallel_slabs: false,
+            hands: None,
         };
         if parser != RowParser::General {
             src.fast = FastRow::new(&src.layout, max_accel);
@@ -529,6 +534,12 @@ impl CsvSource {
     /// through the general parser).
     pub fn fused_rows(&self) -> u64 {
         self.fast.as_ref().map_or(0, FastRow::accepted)
+    }
+
+    /// Pieces of slabs offered to other hands so far ([`Source::lend_hands`],
+    /// [`RowParser::FusedParallel`]; whoever ran them).
+    pub fn pieces_offered(&self) -> u64 {
+        self.slabs.as_ref().map_or(0, SlabParser::offered)
     }
 
     fn parse_err(&self, line: u64, column: Option<usize>, message: String) -> Error {
@@ -833,7 +844,7 @@ impl CsvSource {
     }
 
     /// Parse every plain data line now buffered with the fused parser, in
-    /// two halves at once ([`SlabParser`]), into `bulk`. Stops at
+    /// pieces of it on other hands when lent ([`SlabParser`]), into `bulk`. Stops at
     /// the first line that needs the line-by-line path ([`CsvSource::read_row`]:
     /// comments, blank lines, declined lines, the end of the buffer), which
     /// then goes on from exactly there, so rows, line numbers, notes and
@@ -851,9 +862,14 @@ impl CsvSource {
             return;
         };
         let parallel = self.parallel_slabs;
-        let slabs = self
-            .slabs
-            .get_or_insert_with(|| SlabParser::new(fast, parallel));
+        let hands = &self.hands;
+        let slabs = self.slabs.get_or_insert_with(|| {
+            let mut s = SlabParser::new(fast, parallel);
+            if let Some(h) = hands {
+                s.lend(h.clone());
+            }
+            s
+        });
         let (used, lines) = slabs.parse(slab, first, &mut self.bulk);
         fast.count_accepted(lines);
         self.rows += lines;
@@ -998,6 +1014,13 @@ impl Source for CsvSource {
 
     fn label(&self) -> String {
         self.path.display().to_string()
+    }
+
+    fn lend_hands(&mut self, hands: std::sync::Arc<dyn crate::handoff::SpareHands>) {
+        if let Some(s) = self.slabs.as_mut() {
+            s.lend(hands.clone());
+        }
+        self.hands = Some(hands);
     }
 
     fn next_block(&mut self, block: &mut Block) -> Result<bool> {

@@ -33,10 +33,6 @@ use super::layout::{Delimiter, Layout};
 use super::lines::{clinger, MAX_LINE_BYTES, POW10};
 use super::time::TimeFormat;
 
-/// Slabs at least this long are parsed in two halves at once
-/// ([`SlabParser`]); below it the hand-over costs more than it saves.
-pub const PARALLEL_SLAB_BYTES: usize = 64 * 1024;
-
 /// Declines after which a parser that is mostly declining turns itself off.
 pub const GIVE_UP_AFTER: u64 = 64;
 
@@ -47,13 +43,13 @@ pub enum RowParser {
     /// (same rows, same errors), all on the reading thread.
     #[default]
     Fused,
-    /// [`RowParser::Fused`] with the second half of every buffered slab of
-    /// lines parsed on a helper thread ([`SlabParser`]): same rows, same
-    /// errors. Reading alone runs 1.35x faster on 2 cores (2-hour 1 kHz
-    /// log, min of 5: 0.46 s against 0.62 s), but `wbv analyze` does not:
-    /// its weighting thread needs the second core, the whole path stayed
-    /// at 0.63-0.64 s and its CPU time rose 7-12 %, so it is not the
-    /// default; it pays where a core is idle.
+    /// [`RowParser::Fused`] with the back half of every large buffered slab
+    /// of lines offered, in pieces, to a helper thread of the parser's own
+    /// ([`super::slabs::SlabParser`]): same rows, same errors. For reading
+    /// alone: `wbv analyze` does not need it, since its weighting thread
+    /// lends its idle time to the same pieces ([`super::Source::lend_hands`])
+    /// and a third busy thread on two cores was measured slower (1.87 s
+    /// against 1.74 s on the 8-hour log).
     FusedParallel,
     /// The general parser for every row (reference for tests and benchmarks).
     General,
@@ -677,179 +673,11 @@ fn lean_number(s: &[u8], i: usize, mark: u8) -> Option<(f64, usize)> {
     Some((clinger(m, kf, neg), f0 + kf))
 }
 
-/// A parsed row: file line, time (s, or NaN without a time column), x/y/z m/s^2.
-pub type SlabRow = (u64, f64, [f64; 3]);
-
-/// Work for the helper thread: the bytes of a second half and a buffer for its rows.
-type Job = (Vec<u8>, Vec<SlabRow>);
-/// Its result: the buffers back, bytes and lines used.
-type Done = (Vec<u8>, Vec<SlabRow>, usize, u64);
-
-/// [`FastRow::parse_lines`] over slabs split in two halves at a line end,
-/// the second half parsed on a helper thread of its own while the caller
-/// parses the first: the same rows, lines and bytes used as one sequential
-/// pass (the second half counts only when the first was used whole).
-///
-/// A dedicated thread that blocks on a channel, not a pool: a work-stealing
-/// pool's idle workers spin after every job, and with slabs of about a
-/// millisecond that spinning took the core the weighting thread needed
-/// (measured: rayon::join here cost 25 % more CPU and no wall time).
-/// The thread ends when the parser is dropped.
-pub struct SlabParser {
-    plan: FastRow,
-    /// The helper thread is allowed (and has not failed).
-    parallel: bool,
-    /// The last slab parsed on this thread alone, or the first half of the
-    /// last split one, stopped before its end (see [`SlabParser::parse`]).
-    stopped_early: bool,
-    helper: Option<Helper>,
-    bytes: Vec<u8>,
-    spare: Vec<SlabRow>,
-}
-
-struct Helper {
-    tx: Option<std::sync::mpsc::Sender<Job>>,
-    rx: std::sync::mpsc::Receiver<Done>,
-    handle: Option<std::thread::JoinHandle<()>>,
-}
-
-impl Drop for Helper {
-    fn drop(&mut self) {
-        // closing the job channel ends the helper's loop
-        self.tx.take();
-        if let Some(h) = self.handle.take() {
-            let _ = h.join();
-        }
-    }
-}
-
-impl std::fmt::Debug for SlabParser {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("SlabParser")
-            .field("helper", &self.helper.is_some())
-            .finish()
-    }
-}
-
-impl SlabParser {
-    /// A slab parser running `plan`; `parallel` allows the helper thread
-    /// (started at the first slab of at least [`PARALLEL_SLAB_BYTES`]).
-    pub fn new(plan: &FastRow, parallel: bool) -> SlabParser {
-        SlabParser {
-            plan: plan.clone(),
-            parallel,
-            helper: None,
-            bytes: Vec::new(),
-            spare: Vec::new(),
-            stopped_early: false,
-        }
-    }
-
-    fn helper(&mut self) -> Option<&mut Helper> {
-        if self.helper.is_none() && self.parallel {
-            let (tx, jobs) = std::sync::mpsc::channel::<Job>();
-            let (done, rx) = std::sync::mpsc::channel::<Done>();
-            let plan = self.plan.clone();
-            let handle = std::thread::Builder::new()
-                .name("wbv-parse".into())
-                .spawn(move || {
-                    while let Ok((bytes, mut rows)) = jobs.recv() {
-                        rows.clear();
-                        let (used, lines) = plan.parse_lines(&bytes, 0, &mut rows);
-                        if done.send((bytes, rows, used, lines)).is_err() {
-                            break;
-                        }
-                    }
-                });
-            match handle {
-                Ok(h) => {
-                    self.helper = Some(Helper {
-                        tx: Some(tx),
-                        rx,
-                        handle: Some(h),
-                    })
-                }
-                // no thread to be had: parse on the caller's thread only
-                Err(_) => self.parallel = false,
-            }
-        }
-        self.helper.as_mut()
-    }
-
-    /// Parse the plain data lines at the start of `slab` (complete lines,
-    /// the first numbered `first_line`) into `out` with the parser's plan;
-    /// returns the bytes and lines used, as [`FastRow::parse_lines`].
-    pub fn parse(&mut self, slab: &[u8], first_line: u64, out: &mut Vec<SlabRow>) -> (usize, u64) {
-        let split = if slab.len() >= PARALLEL_SLAB_BYTES {
-            memchr::memchr(b'\n', &slab[slab.len() / 2..])
-                .map(|k| slab.len() / 2 + k + 1)
-                .filter(|&s| s < slab.len())
-        } else {
-            None
-        };
-        // after a split whose first half stopped early (the second half's
-        // rows were thrown away), slabs go whole on this thread until one is
-        // used to its end: odd lines every few rows would otherwise cost
-        // half a slab of wasted parsing each
-        let split = split.filter(|_| !self.stopped_early);
-        // starts the helper thread at the first slab that is split
-        if split.is_some() {
-            self.helper();
-        }
-        let SlabParser {
-            plan,
-            parallel,
-            helper,
-            bytes,
-            spare,
-            stopped_early,
-        } = self;
-        let (Some(split), Some(h)) = (split, helper.as_mut()) else {
-            let r = plan.parse_lines(slab, first_line, out);
-            *stopped_early = r.0 < slab.len();
-            return r;
-        };
-        let (a, b) = slab.split_at(split);
-        let mut job = std::mem::take(bytes);
-        job.clear();
-        job.extend_from_slice(b);
-        let sent =
-            h.tx.as_ref()
-                .is_some_and(|tx| tx.send((job, std::mem::take(spare))).is_ok());
-        let (used_a, lines_a) = plan.parse_lines(a, first_line, out);
-        let back = if sent { h.rx.recv().ok() } else { None };
-        let Some((job, rows_b, used_b, lines_b)) = back else {
-            // the helper is gone (it cannot panic on any input, but be safe):
-            // go on alone
-            *helper = None;
-            *parallel = false;
-            if used_a < a.len() {
-                return (used_a, lines_a);
-            }
-            let (u, l) = plan.parse_lines(b, first_line + lines_a, out);
-            return (used_a + u, lines_a + l);
-        };
-        *stopped_early = used_a < a.len();
-        let r = if *stopped_early {
-            (used_a, lines_a)
-        } else {
-            let base = first_line + lines_a;
-            out.extend(rows_b.iter().map(|&(l, t, v)| (l + base, t, v)));
-            (used_a + used_b, lines_a + lines_b)
-        };
-        // the buffers go back for the next slab
-        *bytes = job;
-        *spare = rows_b;
-        r
-    }
-}
-
 #[cfg(test)]
-mod tests {
-    use super::super::lines::parse_f64;
+pub(crate) mod tests_support {
     use super::*;
 
-    fn plain() -> FastRow {
+    pub(crate) fn plain() -> FastRow {
         FastRow {
             delim: Some(b','),
             decimal_comma: false,
@@ -860,6 +688,37 @@ mod tests {
             enabled: true,
         }
     }
+
+    /// `t,z` rows, `n` of them from line 1, with `odd` lines put in.
+    pub(crate) fn slab(n: usize, odd: &[(usize, &str)]) -> Vec<u8> {
+        let mut s = String::new();
+        for i in 0..n {
+            if let Some((_, l)) = odd.iter().find(|(r, _)| *r == i) {
+                s.push_str(l);
+                s.push('\n');
+            }
+            s.push_str(&format!(
+                "{:.3},{:.5}\r\n",
+                i as f64 * 0.002,
+                (i % 97) as f64 * 0.0137 - 0.6
+            ));
+        }
+        s.into_bytes()
+    }
+
+    pub(crate) fn two_columns() -> FastRow {
+        FastRow {
+            roles: vec![Role::Time(1.0), Role::Axis(2, 1.0)],
+            ..plain()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::lines::parse_f64;
+    use super::tests_support::*;
+    use super::*;
 
     #[test]
     fn numbers_are_those_of_the_general_parser() {
@@ -1121,30 +980,6 @@ mod tests {
         assert_eq!(q.parse(b"1"), None);
     }
 
-    /// `t,z` rows, `n` of them from line 1, with `odd` lines put in.
-    fn slab(n: usize, odd: &[(usize, &str)]) -> Vec<u8> {
-        let mut s = String::new();
-        for i in 0..n {
-            if let Some((_, l)) = odd.iter().find(|(r, _)| *r == i) {
-                s.push_str(l);
-                s.push('\n');
-            }
-            s.push_str(&format!(
-                "{:.3},{:.5}\r\n",
-                i as f64 * 0.002,
-                (i % 97) as f64 * 0.0137 - 0.6
-            ));
-        }
-        s.into_bytes()
-    }
-
-    fn two_columns() -> FastRow {
-        FastRow {
-            roles: vec![Role::Time(1.0), Role::Axis(2, 1.0)],
-            ..plain()
-        }
-    }
-
     #[test]
     fn parse_lines_stops_where_the_line_by_line_path_must_take_over() {
         let p = two_columns();
@@ -1169,48 +1004,5 @@ mod tests {
         let mut out = Vec::new();
         assert_eq!(p.parse_lines(&s, 7, &mut out), (s.len(), 20));
         assert_eq!((out[0].0, out[19].0), (7, 26));
-    }
-
-    #[test]
-    fn two_halves_give_the_rows_of_one_pass() {
-        let p = two_columns();
-        let n = 6000; // about 100 KiB: above PARALLEL_SLAB_BYTES, so split
-        for odd in [None, Some(1000), Some(3001), Some(5999)] {
-            let odd: Vec<(usize, &str)> = odd.map(|r| (r, "# here")).into_iter().collect();
-            let s = slab(n, &odd);
-            assert!(s.len() >= PARALLEL_SLAB_BYTES);
-            let mut one = Vec::new();
-            let r1 = p.parse_lines(&s, 5, &mut one);
-            let mut sp = SlabParser::new(&p, true);
-            let mut two = Vec::new();
-            let r2 = sp.parse(&s, 5, &mut two);
-            assert_eq!(r2, r1, "{odd:?}");
-            assert_eq!(two.len(), one.len());
-            for (a, b) in one.iter().zip(&two) {
-                assert_eq!(
-                    (a.0, a.1.to_bits(), a.2[2].to_bits()),
-                    (b.0, b.1.to_bits(), b.2[2].to_bits())
-                );
-            }
-            assert!(sp.helper.is_some(), "the helper thread ran");
-            // a first half not used to its end (its second half thrown
-            // away): the next slab is not split
-            let split = s.len() / 2 + memchr::memchr(b'\n', &s[s.len() / 2..]).unwrap() + 1;
-            assert_eq!(sp.stopped_early, r1.0 < split, "{odd:?}");
-            let mut again = Vec::new();
-            assert_eq!(sp.parse(&s, 5, &mut again), r1);
-            assert_eq!(again.len(), one.len());
-            // a whole slab (on one thread or two) lets splitting resume
-            let whole = slab(n, &[]);
-            let mut rest = Vec::new();
-            assert_eq!(sp.parse(&whole, 1, &mut rest), (whole.len(), n as u64));
-            assert!(!sp.stopped_early);
-        }
-        // negative control: no helper without permission
-        let mut sp = SlabParser::new(&p, false);
-        let s = slab(n, &[]);
-        let mut out = Vec::new();
-        assert_eq!(sp.parse(&s, 1, &mut out), (s.len(), n as u64));
-        assert!(sp.helper.is_none());
     }
 }

@@ -13,6 +13,7 @@ pub mod lines;
 mod notes;
 pub mod plausible;
 pub mod quality;
+pub mod slabs;
 pub mod time;
 
 pub use self::csv::{
@@ -174,6 +175,10 @@ pub trait Source {
     fn total_samples(&self) -> Option<u64> {
         None
     }
+    /// Spare hands on the thread that consumes the blocks
+    /// ([`crate::handoff`]): a source may offer them part of its decoding
+    /// (the log reader offers pieces of its slabs of lines). Ignored by default.
+    fn lend_hands(&mut self, _hands: std::sync::Arc<dyn crate::handoff::SpareHands>) {}
 }
 
 /// An in-memory record; implements [`Source`] (used by tests and small jobs).
