@@ -735,7 +735,8 @@ impl AnalysisSink {
     /// weighting of the whole record in [`AnalysisSink::finish`] (FFT: memory
     /// grows with the record).
     pub fn push(&mut self, block: &Block) {
-        for i in 0..3 {
+        let first = if self.push_pair(block) { 2 } else { 0 };
+        for i in first..3 {
             let (Some(chain), true) = (self.chains[i].as_mut(), block.present[i]) else {
                 continue;
             };
@@ -747,6 +748,42 @@ impl AnalysisSink {
                 chain.push(raw);
             }
         }
+    }
+
+    /// [`AnalysisSink::push`] of x and y with their weighting filters run as
+    /// a pair ([`weighting::process_pair`], the same bits) once both chains
+    /// are primed and streaming (IIR) with filters of one shape (Wd, Wd);
+    /// `false`, having done nothing, otherwise.
+    fn push_pair(&mut self, block: &Block) -> bool {
+        let n = block.len();
+        let [Some(cx), Some(cy), _] = &mut self.chains else {
+            return false;
+        };
+        let ready = |c: &Chain, i: usize| {
+            block.present[i] && block.channels[i].len() == n && c.primed && c.held.is_none()
+        };
+        if n == 0 || !ready(cx, 0) || !ready(cy, 1) {
+            return false;
+        }
+        let (Some(fx), Some(fy)) = (cx.filter.as_mut(), cy.filter.as_mut()) else {
+            return false;
+        };
+        cx.scratch.clear();
+        cx.scratch.extend_from_slice(&block.channels[0]);
+        cy.scratch.clear();
+        cy.scratch.extend_from_slice(&block.channels[1]);
+        if !weighting::process_pair(fx, fy, &mut cx.scratch, &mut cy.scratch) {
+            return false;
+        }
+        for (i, chain) in [(0, cx), (1, cy)] {
+            let raw = &block.channels[i];
+            if let Some(q) = chain.quality.as_mut() {
+                q.push(raw, &block.lines);
+            }
+            chain.acc.push(raw, &chain.scratch);
+            chain.push_extras(raw);
+        }
+        true
     }
 
     /// Samples accumulated so far (first present axis).

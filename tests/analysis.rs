@@ -458,3 +458,30 @@ fn the_weighting_thread_parsing_slab_pieces_changes_nothing() {
         }
     }
 }
+
+#[test]
+fn x_and_y_weighted_as_a_pair_equal_each_axis_alone() {
+    // with x and y present their Wd filters run as the two lanes of one
+    // vector (weighting::process_pair); each axis alone runs the scalar
+    // filter: the metrics must be the same bits, for odd block lengths too
+    let fs = 1000.0;
+    let [x, y, z] = [31, 32, 33].map(|k| noise(fs, 40.0, SEED + k));
+    let o = AnalysisOptions::default();
+    for block in [8192, 777] {
+        let all = run(
+            Record::new(fs, Some(x.clone()), Some(y.clone()), Some(z.clone()))
+                .with_block_len(block),
+            &o,
+        );
+        let xo = run(
+            Record::new(fs, Some(x.clone()), None, None).with_block_len(block),
+            &o,
+        );
+        let yo = run(
+            Record::new(fs, None, Some(y.clone()), None).with_block_len(block),
+            &o,
+        );
+        assert_eq!(all.axes["x"], xo.axes["x"], "block {block}");
+        assert_eq!(all.axes["y"], yo.axes["y"], "block {block}");
+    }
+}

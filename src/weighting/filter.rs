@@ -200,10 +200,223 @@ fn run<const M: usize, const HP: bool, const AP: bool>(
     *line = l;
 }
 
+/// Filter two records at once, `a` through `fa` and `b` through `fb`, as
+/// the two lanes of `wide::f64x2` (one SSE2 register): the same operations
+/// in the same order per lane as [`SosFilter::process_block`], so the same
+/// bits. The two Wd axes (x, y) of a seat share their shape, and one pair of
+/// vector operations does the work of two scalar ones: the cascade is bound
+/// by the number of floating-point operations per sample, not by their
+/// latency, so a 4-lane vector of three axes (two 2-lane halves on the
+/// x86-64 baseline, one lane wasted, Wd padded to Wk's sections) was
+/// measured slower than the scalar filters (14.3 % against 11.6 % of
+/// `wbv analyze`'s CPU on the 8-hour log), the pair faster (see
+/// BENCHMARKS.md).
+///
+/// Returns `false`, touching nothing, unless the two filters have the same
+/// shape (sections, high pass, all-pass, delay) and the records the same length.
+pub fn process_pair(fa: &mut SosFilter, fb: &mut SosFilter, a: &mut [f64], b: &mut [f64]) -> bool {
+    if a.len() != b.len() || (fa.len, fa.delay, fa.hp, fa.ap) != (fb.len, fb.delay, fb.hp, fb.ap) {
+        return false;
+    }
+    let m = fa.len - usize::from(fa.hp) - usize::from(fa.ap);
+    match (fa.hp, fa.ap, m) {
+        (true, true, 1) => pair::<1, true, true>(fa, fb, a, b),
+        (true, true, 2) => pair::<2, true, true>(fa, fb, a, b),
+        (true, true, 3) => pair::<3, true, true>(fa, fb, a, b),
+        (true, false, 1) => pair::<1, true, false>(fa, fb, a, b),
+        (true, false, 2) => pair::<2, true, false>(fa, fb, a, b),
+        (true, false, 3) => pair::<3, true, false>(fa, fb, a, b),
+        (false, false, 1) => pair::<1, false, false>(fa, fb, a, b),
+        (false, false, 2) => pair::<2, false, false>(fa, fb, a, b),
+        (false, false, 3) => pair::<3, false, false>(fa, fb, a, b),
+        (false, false, 4) => pair::<4, false, false>(fa, fb, a, b),
+        (false, false, 5) => pair::<5, false, false>(fa, fb, a, b),
+        _ => return false,
+    }
+    true
+}
+
+/// [`run`] on two filters of one shape, lane 0 `fa`, lane 1 `fb`.
+#[inline(always)]
+fn pair<const M: usize, const HP: bool, const AP: bool>(
+    fa: &mut SosFilter,
+    fb: &mut SosFilter,
+    a: &mut [f64],
+    b: &mut [f64],
+) {
+    use wide::f64x2;
+    let v2 = |x: f64, y: f64| f64x2::from([x, y]);
+    let k0 = usize::from(HP);
+    let kap = k0 + M;
+    let (ca, cb) = (&fa.sections, &fb.sections);
+    let (hp_a1, hp_a2) = (v2(ca[0].a1, cb[0].a1), v2(ca[0].a2, cb[0].a2));
+    let mut c = [[f64x2::ZERO; 5]; M];
+    let mut s = [[f64x2::ZERO; 2]; M];
+    for k in 0..M {
+        let (p, q) = (ca[k0 + k], cb[k0 + k]);
+        c[k] = [
+            v2(p.b0, q.b0),
+            v2(p.b1, q.b1),
+            v2(p.b2, q.b2),
+            v2(p.a1, q.a1),
+            v2(p.a2, q.a2),
+        ];
+        let (sa, sb) = (fa.state[k0 + k], fb.state[k0 + k]);
+        s[k] = [v2(sa[0], sb[0]), v2(sa[1], sb[1])];
+    }
+    let mut s_hp = [
+        v2(fa.state[0][0], fb.state[0][0]),
+        v2(fa.state[0][1], fb.state[0][1]),
+    ];
+    let ap = if AP {
+        v2(ca[kap].b0, cb[kap].b0)
+    } else {
+        f64x2::ZERO
+    };
+    let mut s_ap = if AP {
+        v2(fa.state[kap][0], fb.state[kap][0])
+    } else {
+        f64x2::ZERO
+    };
+    let (d, mut la, mut lb) = (fa.delay, fa.line, fb.line);
+    for (x, y) in a.iter_mut().zip(b.iter_mut()) {
+        let mut v = v2(*x, *y);
+        if HP {
+            let y = v + s_hp[0];
+            s_hp[0] = s_hp[1] - (v + v) - hp_a1 * y;
+            s_hp[1] = v - hp_a2 * y;
+            v = y;
+        }
+        for k in 0..M {
+            let [b0, b1, b2, a1, a2] = c[k];
+            let y = b0 * v + s[k][0];
+            s[k][0] = b1 * v - a1 * y + s[k][1];
+            s[k][1] = b2 * v - a2 * y;
+            v = y;
+        }
+        if AP {
+            let y = ap * v + s_ap;
+            s_ap = v - ap * y;
+            v = y;
+        }
+        let [oa, ob] = v.to_array();
+        *x = delay_line(d, &mut la, oa);
+        *y = delay_line(d, &mut lb, ob);
+    }
+    let split = |v: f64x2| v.to_array();
+    if HP {
+        let [h0, h1] = s_hp.map(split);
+        fa.state[0] = [h0[0], h1[0]];
+        fb.state[0] = [h0[1], h1[1]];
+    }
+    for k in 0..M {
+        let [p, q] = s[k].map(split);
+        fa.state[k0 + k] = [p[0], q[0]];
+        fb.state[k0 + k] = [p[1], q[1]];
+    }
+    if AP {
+        let sa = split(s_ap);
+        fa.state[kap] = [sa[0], 0.0];
+        fb.state[kap] = [sa[1], 0.0];
+    }
+    fa.line = la;
+    fb.line = lb;
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::weighting::Weighting;
+
+    /// xorshift64 noise in [-1, 1) with a gravity offset on some records.
+    fn noise(seed: u64, n: usize, offset: f64) -> Vec<f64> {
+        let mut st = seed;
+        (0..n)
+            .map(|_| {
+                st ^= st << 13;
+                st ^= st >> 7;
+                st ^= st << 17;
+                offset + (st >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_pair_gives_the_bits_of_one_by_one() {
+        use Weighting::*;
+        // every shape the kernel runs: Wd/Wk (high pass + all-pass) at
+        // three rates, the other weightings, and the pair from different
+        // rates (different coefficients per lane)
+        let mut cases = vec![];
+        for fs in [500.0, 1000.0, 2000.0] {
+            for w in [Wb, Wc, Wd, We, Wf, Wj, Wk] {
+                cases.push((w, fs, w, fs));
+            }
+        }
+        cases.push((Wd, 1000.0, Wd, 2000.0));
+        let mut paired = 0;
+        for (wa, fa, wb, fb) in cases {
+            let (pa, pb) = (
+                SosPlan::design(wa, fa).unwrap(),
+                SosPlan::design(wb, fb).unwrap(),
+            );
+            let raw = [noise(3, 20_011, 0.0), noise(4, 20_011, 9.81)];
+            let mut one = [pa.filter(), pb.filter()];
+            for (f, r) in one.iter_mut().zip(&raw) {
+                f.prime(r[0]);
+            }
+            let mut two = one.clone();
+            let mut want = raw.clone();
+            let mut got = raw.clone();
+            // uneven blocks: the state carries over between calls
+            let mut at = 0;
+            let mut ok = true;
+            for len in [1, 2, 999, 8192, 3, 10_814] {
+                for (f, w) in one.iter_mut().zip(want.iter_mut()) {
+                    f.process_block(&mut w[at..at + len]);
+                }
+                let [ga, gb] = &mut got;
+                let [ta, tb] = &mut two;
+                ok = process_pair(ta, tb, &mut ga[at..at + len], &mut gb[at..at + len]);
+                if !ok {
+                    break;
+                }
+                at += len;
+            }
+            if !ok {
+                // declined: a different shape, nothing touched
+                assert_ne!(one[0].len, one[1].len, "{wa:?} {fa} {wb:?} {fb}");
+                continue;
+            }
+            paired += 1;
+            for j in 0..2 {
+                assert!(
+                    want[j]
+                        .iter()
+                        .zip(&got[j])
+                        .all(|(a, b)| a.to_bits() == b.to_bits()),
+                    "{wa:?} {fa} lane {j}"
+                );
+                assert_eq!(one[j].state, two[j].state);
+                assert_eq!(one[j].line, two[j].line);
+            }
+        }
+        assert_eq!(paired, 22);
+    }
+
+    #[test]
+    fn a_pair_of_different_shapes_or_lengths_is_declined_untouched() {
+        let wk = SosPlan::design(Weighting::Wk, 1000.0).unwrap();
+        let wd = SosPlan::design(Weighting::Wd, 1000.0).unwrap();
+        let (mut a, mut b) = (wk.filter(), wd.filter());
+        let (mut x, mut y) = (noise(1, 100, 0.0), noise(2, 101, 0.0));
+        let (x0, y0) = (x.clone(), y.clone());
+        assert!(!process_pair(&mut a, &mut b, &mut x, &mut y[..100]));
+        let mut c = wk.filter();
+        assert!(!process_pair(&mut a, &mut c, &mut x, &mut y));
+        assert_eq!((x, y), (x0, y0));
+        assert_eq!(a.state, wk.filter().state);
+    }
 
     #[test]
     fn prime_gives_zero_output_for_constant() {
