@@ -58,38 +58,41 @@ fn main() {
         total as f64 / 1e6
     );
 
-    // The CLI on the directory.
+    // The CLI on the directory (and a baseline build, WBV_BASELINE=path,
+    // interleaved in the same run), min of 2.
     let exe = std::env::current_exe().unwrap();
     let wbv = exe.parent().unwrap().parent().unwrap().join("wbv");
+    let base = std::env::var_os("WBV_BASELINE").map(std::path::PathBuf::from);
     let mut cli_cpu = f64::NAN;
     if wbv.exists() {
-        let cpu0 = children_cpu_s();
-        let t = Instant::now();
-        let mut child = std::process::Command::new(&wbv)
-            .args(["analyze", dir.path().to_str().unwrap(), "--format", "json"])
-            .stdout(std::process::Stdio::null())
-            .env("RAYON_NUM_THREADS", "2")
-            .spawn()
-            .expect("spawn wbv");
-        let mut hwm = 0;
-        let status = loop {
-            if let Some(v) = vm_hwm_kb(child.id()) {
-                hwm = hwm.max(v);
+        let mut best = [None::<(f64, f64, u64)>; 2];
+        for _ in 0..2 {
+            for (k, bin) in [Some(&wbv), base.as_ref()].into_iter().enumerate() {
+                if let Some(bin) = bin {
+                    let r = run_cli(bin, dir.path());
+                    let b = best[k].get_or_insert(r);
+                    *b = (b.0.min(r.0), b.1.min(r.1), b.2.max(r.2));
+                }
             }
-            if let Some(st) = child.try_wait().unwrap() {
-                break st;
-            }
-            std::thread::sleep(Duration::from_millis(20));
-        };
-        let wall = t.elapsed().as_secs_f64();
-        cli_cpu = children_cpu_s() - cpu0;
-        assert!(status.success(), "wbv analyze DIR failed");
+        }
+        let (wall, cpu, hwm) = best[0].unwrap();
+        cli_cpu = cpu;
         println!(
-            "`wbv analyze DIR` (2 threads): wall {wall:.2} s, CPU {cli_cpu:.2} s, {:.0} files/s wall, {:.0} files/s per CPU second, peak RSS {:.1} MB",
+            "`wbv analyze DIR` (2 threads, min of 2): wall {wall:.2} s, CPU {cpu:.2} s, {:.0} files/s wall, {:.0} files/s per CPU second, peak RSS {:.1} MB",
             files as f64 / wall,
-            files as f64 / cli_cpu,
+            files as f64 / cpu,
             hwm as f64 / 1024.0
         );
+        if let (Some((bw, bc, bh)), Some(b)) = (best[1], &base) {
+            println!(
+                "baseline build {} (same run): wall {bw:.2} s, CPU {bc:.2} s, {:.0} files/s, peak RSS {:.1} MB; this build {:.2}x (wall), {:.2}x (CPU)",
+                b.display(),
+                files as f64 / bw,
+                bh as f64 / 1024.0,
+                bw / wall,
+                bc / cpu
+            );
+        }
     } else {
         println!("(build the binary first: cargo build --release; skipping the CLI run)");
     }
@@ -129,4 +132,29 @@ fn main() {
             100.0 * outside
         );
     }
+}
+
+/// `bin analyze DIR --format json` on 2 threads: wall s, CPU s, peak RSS KB.
+fn run_cli(bin: &std::path::Path, dir: &std::path::Path) -> (f64, f64, u64) {
+    let cpu0 = children_cpu_s();
+    let t = Instant::now();
+    let mut child = std::process::Command::new(bin)
+        .args(["analyze", dir.to_str().unwrap(), "--format", "json"])
+        .stdout(std::process::Stdio::null())
+        .env("RAYON_NUM_THREADS", "2")
+        .spawn()
+        .expect("spawn wbv");
+    let mut hwm = 0;
+    let status = loop {
+        if let Some(v) = vm_hwm_kb(child.id()) {
+            hwm = hwm.max(v);
+        }
+        if let Some(st) = child.try_wait().unwrap() {
+            break st;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let wall = t.elapsed().as_secs_f64();
+    assert!(status.success(), "{} analyze DIR failed", bin.display());
+    (wall, children_cpu_s() - cpu0, hwm)
 }

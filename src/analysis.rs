@@ -1016,8 +1016,13 @@ pub fn analyze_source_threaded(
         free_tx.send(Block::new(present)).expect("receiver alive");
     }
     // the weighting thread parses pieces of the reader's slabs while it has
-    // no block to weight (crate::handoff)
-    source.lend_hands(full.clone());
+    // no block to weight (crate::handoff); not when this runs as one job of
+    // a parallel batch (a rayon worker: the other cores are busy with the
+    // other files, and the hand-overs only cost; measured: 1000 one-minute
+    // logs 161 files/s with the pieces shared, BENCHMARKS.md)
+    if rayon::current_thread_index().is_none() {
+        source.lend_hands(full.clone());
+    }
     std::thread::scope(|scope| {
         let reader = full.clone();
         scope.spawn(move || {
