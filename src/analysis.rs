@@ -521,12 +521,60 @@ impl Chain {
         self.push_extras(raw);
     }
 
+    /// [`Chain::run`] of two chains on records of one length, filters and
+    /// ISO 2631-5 cascades as vector lanes (see [`AnalysisSink::push_two`]),
+    /// with the quality checks of [`AnalysisSink::push`] first.
+    fn run_pair(
+        a: &mut Chain,
+        b: &mut Chain,
+        (ra, la): (&[f64], &[u64]),
+        (rb, lb): (&[f64], &[u64]),
+    ) {
+        for (c, raw, lines) in [(&mut *a, ra, la), (&mut *b, rb, lb)] {
+            if let Some(q) = c.quality.as_mut() {
+                q.push(raw, lines);
+            }
+            c.scratch.clear();
+            c.scratch.extend_from_slice(raw);
+        }
+        let paired = match (a.filter.as_mut(), b.filter.as_mut()) {
+            (Some(fa), Some(fb)) => weighting::process_pair(fa, fb, &mut a.scratch, &mut b.scratch),
+            _ => false,
+        };
+        for c in [&mut *a, &mut *b] {
+            if !paired {
+                if let Some(f) = c.filter.as_mut() {
+                    f.process_block(&mut c.scratch);
+                }
+            }
+        }
+        for (c, raw) in [(&mut *a, ra), (&mut *b, rb)] {
+            c.acc.push(raw, &c.scratch);
+            c.push_beside_shocks(raw);
+        }
+        match (a.shock.as_mut(), b.shock.as_mut()) {
+            (Some(x), Some(y)) => iso2631_5::ShockAccumulator::push_pair(x, y, ra, rb),
+            (x, y) => {
+                for (s, raw) in [(x, ra), (y, rb)] {
+                    if let Some(s) = s {
+                        s.push(raw);
+                    }
+                }
+            }
+        }
+    }
+
     /// The accumulators that weight the raw samples themselves.
     fn push_extras(&mut self, raw: &[f64]) {
-        if let Some(s) = self.spectrum.as_mut() {
+        self.push_beside_shocks(raw);
+        if let Some(s) = self.shock.as_mut() {
             s.push(raw);
         }
-        if let Some(s) = self.shock.as_mut() {
+    }
+
+    /// [`Chain::push_extras`] but the ISO 2631-5 chain.
+    fn push_beside_shocks(&mut self, raw: &[f64]) {
+        if let Some(s) = self.spectrum.as_mut() {
             s.push(raw);
         }
         if let Some(m) = self.msdv.as_mut() {
@@ -737,15 +785,52 @@ impl AnalysisSink {
     pub fn push(&mut self, block: &Block) {
         let first = if self.push_pair(block) { 2 } else { 0 };
         for i in first..3 {
-            let (Some(chain), true) = (self.chains[i].as_mut(), block.present[i]) else {
-                continue;
+            self.push_axis(i, block);
+        }
+    }
+
+    /// [`AnalysisSink::push`] of axis `i` alone.
+    fn push_axis(&mut self, i: usize, block: &Block) {
+        let (Some(chain), true) = (self.chains[i].as_mut(), block.present[i]) else {
+            return;
+        };
+        let raw = &block.channels[i];
+        if !raw.is_empty() {
+            if let Some(q) = chain.quality.as_mut() {
+                q.push(raw, &block.lines);
+            }
+            chain.push(raw);
+        }
+    }
+
+    /// [`AnalysisSink::push`] of two sinks at once, `ba` into `a` and `bb`
+    /// into `b`: an axis streaming in both (primed, IIR, the same number of
+    /// samples) runs its weighting filters and its ISO 2631-5 chains as the
+    /// two lanes of one vector ([`weighting::process_pair`],
+    /// [`iso2631_5::ShockAccumulator::push_pair`]), the same bits as
+    /// pushing each; everything else goes as [`AnalysisSink::push`]. For
+    /// `wbv compare`, whose seat tops of two operator masses are analysed
+    /// side by side.
+    pub fn push_two(a: &mut AnalysisSink, ba: &Block, b: &mut AnalysisSink, bb: &Block) {
+        for i in 0..3 {
+            let (ra, rb) = (&ba.channels[i], &bb.channels[i]);
+            let streaming = |c: &Chain, blk: &Block, raw: &[f64]| {
+                blk.present[i]
+                    && !raw.is_empty()
+                    && c.primed
+                    && c.held.is_none()
+                    && c.filter.is_some()
             };
-            let raw = &block.channels[i];
-            if !raw.is_empty() {
-                if let Some(q) = chain.quality.as_mut() {
-                    q.push(raw, &block.lines);
+            match (a.chains[i].as_mut(), b.chains[i].as_mut()) {
+                (Some(ca), Some(cb))
+                    if ra.len() == rb.len() && streaming(ca, ba, ra) && streaming(cb, bb, rb) =>
+                {
+                    Chain::run_pair(ca, cb, (ra, &ba.lines), (rb, &bb.lines));
                 }
-                chain.push(raw);
+                _ => {
+                    a.push_axis(i, ba);
+                    b.push_axis(i, bb);
+                }
             }
         }
     }

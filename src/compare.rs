@@ -313,17 +313,30 @@ struct SeatTop {
 }
 
 impl SeatTop {
-    fn push(&mut self, z: &[f64], start: u64) {
+    fn load(&mut self, z: &[f64], start: u64) {
         let ch = &mut self.block.channels[2];
         ch.clear();
         ch.extend_from_slice(z);
         self.block.start = start;
+    }
+
+    fn push(&mut self, z: &[f64], start: u64) {
+        self.load(z, start);
         self.sink.push(&self.block);
+    }
+
+    /// Two masses' seat tops at once ([`AnalysisSink::push_two`]: the
+    /// weighting and ISO 2631-5 cascades as vector lanes, the same bits).
+    fn push_two(a: &mut SeatTop, za: &[f64], b: &mut SeatTop, zb: &[f64], start: u64) {
+        a.load(za, start);
+        b.load(zb, start);
+        AnalysisSink::push_two(&mut a.sink, &a.block, &mut b.sink, &b.block);
     }
 }
 
 /// Analyse the previous block of every group (its seat-top z, lane-major,
-/// `len` samples from `start`, and its masses' sinks), one task per mass.
+/// `len` samples from `start`, and its masses' sinks), one task per two
+/// masses (the last alone when the count is odd).
 fn analyse_prev<'s>(
     s: &rayon::Scope<'s>,
     groups: impl IntoIterator<Item = (&'s [f64], &'s mut [SeatTop])>,
@@ -331,9 +344,19 @@ fn analyse_prev<'s>(
     start: u64,
 ) {
     for (prev, tops) in groups {
-        for (l, top) in tops.iter_mut().enumerate() {
-            let z = &prev[l * len..(l + 1) * len];
-            s.spawn(move |_| top.push(z, start));
+        for (p, pair) in tops.chunks_mut(2).enumerate() {
+            let z = |l: usize| &prev[l * len..(l + 1) * len];
+            match pair {
+                [a, b] => {
+                    let (za, zb) = (z(2 * p), z(2 * p + 1));
+                    s.spawn(move |_| SeatTop::push_two(a, za, b, zb, start));
+                }
+                [a] => {
+                    let za = z(2 * p);
+                    s.spawn(move |_| a.push(za, start));
+                }
+                _ => {}
+            }
         }
     }
 }

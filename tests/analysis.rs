@@ -485,3 +485,66 @@ fn x_and_y_weighted_as_a_pair_equal_each_axis_alone() {
         assert_eq!(all.axes["y"], yo.axes["y"], "block {block}");
     }
 }
+
+#[test]
+fn two_seat_tops_pushed_as_a_pair_equal_each_pushed_alone() {
+    // wbv compare's seat tops: z only, with the ISO 2631-5 chain and MSDV;
+    // two sinks pushed side by side (weighting and ISO 2631-5 cascades as
+    // vector lanes) against each pushed alone: the same results to the bit,
+    // through the priming second, uneven blocks, and a last block of a
+    // different length in one of them
+    use wbv::analysis::AnalysisSink;
+    use wbv::signal::Block;
+    let fs = 500.0;
+    let shocky = |seed: u64| -> Vec<f64> {
+        noise(fs, 30.0, seed)
+            .iter()
+            .enumerate()
+            .map(|(i, v)| 9.81 + v + if i % 1777 < 4 { 25.0 } else { 0.0 })
+            .collect()
+    };
+    let (za, zb) = (shocky(SEED + 40), shocky(SEED + 41));
+    let mut o = AnalysisOptions::default();
+    o.shocks = Some(Default::default());
+    o.msdv = true;
+    let present = [false, false, true];
+    let sink = || AnalysisSink::new(fs, present, &o).unwrap();
+    let (mut one_a, mut one_b, mut two_a, mut two_b) = (sink(), sink(), sink(), sink());
+    let block = |z: &[f64], start: usize| {
+        let mut b = Block::new(present);
+        b.channels[2].extend_from_slice(z);
+        b.start = start as u64;
+        b
+    };
+    let mut at = 0;
+    for len in [100, 333, 1000, 4096, 2500, 5000] {
+        let (ba, bb) = (block(&za[at..at + len], at), block(&zb[at..at + len], at));
+        one_a.push(&ba);
+        one_b.push(&bb);
+        AnalysisSink::push_two(&mut two_a, &ba, &mut two_b, &bb);
+        at += len;
+    }
+    // the rest: a's in one block, b's split (different lengths: one by one)
+    let (ba, bb) = (block(&za[at..], at), block(&zb[at..at + 10], at));
+    one_a.push(&ba);
+    one_b.push(&bb);
+    AnalysisSink::push_two(&mut two_a, &ba, &mut two_b, &bb);
+    let rest = block(&zb[at + 10..], at + 10);
+    one_b.push(&rest);
+    two_b.push(&rest);
+    let info = |n| wbv::analysis::InputInfo::new("t", fs, n);
+    let n = za.len() as u64;
+    let (ra, rb) = (
+        one_a.finish(info(n)).unwrap(),
+        one_b.finish(info(n)).unwrap(),
+    );
+    let (pa, pb) = (
+        two_a.finish(info(n)).unwrap(),
+        two_b.finish(info(n)).unwrap(),
+    );
+    assert!(ra.axes["z"].iso2631_5.is_some() && ra.axes["z"].msdv.is_some());
+    assert!(ra.axes["z"].iso2631_5.as_ref().unwrap().peaks > 5);
+    assert_eq!(ra, pa);
+    assert_eq!(rb, pb);
+    assert_ne!(ra, rb, "negative control: the two records differ");
+}

@@ -395,6 +395,74 @@ impl ShockAccumulator {
         self.n += raw.len() as u64;
     }
 
+    /// [`ShockAccumulator::push`] of two records at once, `ra` into `a` and
+    /// `rb` into `b`: the nine sections of both as the two lanes of one
+    /// SSE2 vector (`wide::f64x2`, the same operations in the same order
+    /// per lane, so the same bits), the peak bookkeeping per lane as in
+    /// `push`. The cascade is bound by its floating-point operations, so
+    /// one vector operation for two does half the work (the seat-top chains
+    /// of `wbv compare`, two operator masses at a time). Records of
+    /// different lengths go one by one.
+    pub fn push_pair(a: &mut ShockAccumulator, b: &mut ShockAccumulator, ra: &[f64], rb: &[f64]) {
+        use wide::f64x2;
+        if ra.len() != rb.len() {
+            a.push(ra);
+            b.push(rb);
+            return;
+        }
+        let v2 = |x: f64, y: f64| f64x2::from([x, y]);
+        let (pa, pb) = (&a.plan.sections, &b.plan.sections);
+        let c: [[f64x2; 5]; SECTIONS] = std::array::from_fn(|k| {
+            let (p, q) = (pa[k], pb[k]);
+            [
+                v2(p.b0, q.b0),
+                v2(p.b1, q.b1),
+                v2(p.b2, q.b2),
+                v2(p.a1, q.a1),
+                v2(p.a2, q.a2),
+            ]
+        });
+        let mut st: [[f64x2; 2]; SECTIONS] = std::array::from_fn(|k| {
+            [
+                v2(a.state[k][0], b.state[k][0]),
+                v2(a.state[k][1], b.state[k][1]),
+            ]
+        });
+        for (&xa, &xb) in ra.iter().zip(rb) {
+            let mut v = v2(xa, xb);
+            let mut seat = v;
+            for k in 0..SECTIONS {
+                let [b0, b1, b2, a1, a2] = c[k];
+                let y = b0 * v + st[k][0];
+                st[k][0] = b1 * v - a1 * y + st[k][1];
+                st[k][1] = b2 * v - a2 * y;
+                v = y;
+                if k == 2 {
+                    seat = v;
+                }
+            }
+            let [sa, sb] = seat.to_array();
+            let [ya, yb] = v.to_array();
+            for (acc, s, y) in [(&mut *a, sa, ya), (&mut *b, sb, yb)] {
+                // conditioned seat acceleration (5.1.3) and the response peaks
+                acc.seat_peak = acc.seat_peak.max(s.abs());
+                if y > 0.0 {
+                    acc.in_peak = true;
+                    acc.current = acc.current.max(y);
+                } else if acc.in_peak {
+                    acc.close_peak();
+                }
+            }
+        }
+        for k in 0..SECTIONS {
+            let [s0, s1] = st[k].map(|v| v.to_array());
+            a.state[k] = [s0[0], s1[0]];
+            b.state[k] = [s0[1], s1[1]];
+        }
+        a.n += ra.len() as u64;
+        b.n += rb.len() as u64;
+    }
+
     fn close_peak(&mut self) {
         let a = self.current;
         self.sum6 += a.powi(6);
@@ -742,6 +810,66 @@ pub fn positive_peaks(response: &[f64]) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_pair_gives_the_bits_of_one_by_one() {
+        // shocks on noise, two rates (two plans in one vector), primed
+        // with gravity, uneven blocks
+        let mut st = 99u64;
+        let mut rnd = move || {
+            st ^= st << 13;
+            st ^= st >> 7;
+            st ^= st << 17;
+            (st >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let n = 30_011;
+        let rec = |rnd: &mut dyn FnMut() -> f64, every: usize| -> Vec<f64> {
+            (0..n)
+                .map(|i| 9.81 + rnd() + if i % every < 5 { 30.0 } else { 0.0 })
+                .collect()
+        };
+        let (ra, rb) = (rec(&mut rnd, 997), rec(&mut rnd, 1503));
+        let (pa, pb) = (
+            SpinePlan::design(500.0).unwrap(),
+            SpinePlan::design(1000.0).unwrap(),
+        );
+        let (mut one_a, mut one_b) = (pa.accumulator(), pb.accumulator());
+        one_a.prime(9.81);
+        one_b.prime(9.81);
+        let (mut two_a, mut two_b) = (one_a.clone(), one_b.clone());
+        let mut at = 0;
+        for len in [1, 4096, 7, 8192, 17_715] {
+            let (xa, xb) = (&ra[at..at + len], &rb[at..at + len]);
+            one_a.push(xa);
+            one_b.push(xb);
+            ShockAccumulator::push_pair(&mut two_a, &mut two_b, xa, xb);
+            at += len;
+        }
+        assert_eq!(at, n);
+        for (one, two) in [(&one_a, &two_a), (&one_b, &two_b)] {
+            assert!(one.peaks > 10, "{}", one.peaks);
+            assert_eq!(one.state, two.state);
+            assert_eq!(
+                (
+                    one.sum6.to_bits(),
+                    one.peaks,
+                    one.peak_max.to_bits(),
+                    one.seat_peak.to_bits()
+                ),
+                (
+                    two.sum6.to_bits(),
+                    two.peaks,
+                    two.peak_max.to_bits(),
+                    two.seat_peak.to_bits()
+                )
+            );
+            assert_eq!(one.finish(), two.finish());
+        }
+        // records of different lengths: one by one, the same again
+        let (mut c, mut d) = (pa.accumulator(), pa.accumulator());
+        ShockAccumulator::push_pair(&mut c, &mut d, &ra[..100], &rb[..99]);
+        assert_eq!((c.samples(), d.samples()), (100, 99));
+    }
 
     #[test]
     fn transfer_function_is_unity_at_dc() {
