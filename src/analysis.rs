@@ -521,6 +521,11 @@ impl Chain {
         self.push_extras(raw);
     }
 
+    /// Primed and weighting block by block (IIR): [`Chain::push`] is [`Chain::run`].
+    fn streams(&self) -> bool {
+        self.primed && self.held.is_none() && self.filter.is_some()
+    }
+
     /// [`Chain::run`] of two chains on records of one length, filters and
     /// ISO 2631-5 cascades as vector lanes (see [`AnalysisSink::push_two`]),
     /// with the quality checks of [`AnalysisSink::push`] first.
@@ -815,11 +820,7 @@ impl AnalysisSink {
         for i in 0..3 {
             let (ra, rb) = (&ba.channels[i], &bb.channels[i]);
             let streaming = |c: &Chain, blk: &Block, raw: &[f64]| {
-                blk.present[i]
-                    && !raw.is_empty()
-                    && c.primed
-                    && c.held.is_none()
-                    && c.filter.is_some()
+                blk.present[i] && !raw.is_empty() && c.streams()
             };
             match (a.chains[i].as_mut(), b.chains[i].as_mut()) {
                 (Some(ca), Some(cb))
@@ -844,9 +845,8 @@ impl AnalysisSink {
         let [Some(cx), Some(cy), _] = &mut self.chains else {
             return false;
         };
-        let ready = |c: &Chain, i: usize| {
-            block.present[i] && block.channels[i].len() == n && c.primed && c.held.is_none()
-        };
+        let ready =
+            |c: &Chain, i: usize| block.present[i] && block.channels[i].len() == n && c.streams();
         if n == 0 || !ready(cx, 0) || !ready(cy, 1) {
             return false;
         }
@@ -1102,9 +1102,9 @@ pub fn analyze_source_threaded(
     }
     // the weighting thread parses pieces of the reader's slabs while it has
     // no block to weight (crate::handoff); not when this runs as one job of
-    // a parallel batch (a rayon worker: the other cores are busy with the
-    // other files, and the hand-overs only cost; measured: 1000 one-minute
-    // logs 161 files/s with the pieces shared, BENCHMARKS.md)
+    // a parallel batch (a rayon worker): the other cores have files of their
+    // own, so a hand-over could only add work (the batch with this rule runs
+    // as fast as the build before the pieces, BENCHMARKS.md)
     if rayon::current_thread_index().is_none() {
         source.lend_hands(full.clone());
     }

@@ -277,6 +277,16 @@ mod tests {
     }
 
     #[test]
+    fn debug_names_the_type() {
+        assert_eq!(
+            format!("{:?}", Handoff::<u8>::new(3)),
+            "Handoff { capacity: 3 }"
+        );
+        let h = HelperThread::spawn("test-debug").unwrap();
+        assert_eq!(format!("{h:?}"), "HelperThread");
+    }
+
+    #[test]
     fn a_helper_thread_runs_what_is_offered_and_stops_when_dropped() {
         let helper = HelperThread::spawn("test-helper").unwrap();
         let hands = helper.hands();

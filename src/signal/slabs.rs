@@ -261,6 +261,10 @@ mod tests {
             assert_eq!(r2, r1, "{odd:?}");
             same_rows(&one, &two);
             assert!(sp.own.is_some(), "the helper thread ran");
+            assert_eq!(
+                format!("{sp:?}"),
+                "SlabParser { hands: true, own_thread: true }"
+            );
             // a slab not used to its end: the next one is not shared
             assert_eq!(sp.stopped_early, r1.0 < s.len(), "{odd:?}");
             let mut again = Vec::new();
@@ -278,6 +282,10 @@ mod tests {
         let mut out = Vec::new();
         assert_eq!(sp.parse(&s, 1, &mut out), (s.len(), n as u64));
         assert!(sp.own.is_none());
+        assert_eq!(
+            format!("{sp:?}"),
+            "SlabParser { hands: false, own_thread: false }"
+        );
     }
 
     /// Hands that run every offered task at once, or drop it unrun.
