@@ -309,6 +309,9 @@ mod tests {
         assert_eq!(rx.iter().count(), 50);
         assert_eq!(ran.load(Ordering::SeqCst), 50);
         assert!(here <= 50);
+        // dropping it ends and joins the thread (which held the other handle)
+        assert_eq!(std::sync::Arc::strong_count(&hands), 3);
         drop(helper);
+        assert_eq!(std::sync::Arc::strong_count(&hands), 1);
     }
 }

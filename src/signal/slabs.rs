@@ -229,6 +229,10 @@ mod tests {
         for w in cuts[..cuts.len() - 1].windows(2) {
             assert!(w[1] - w[0] >= PIECE_BYTES && w[1] - w[0] < PIECE_BYTES + 40);
         }
+        // a slab of the line reader (1 MiB): the front half and eight pieces
+        let big = slab(64_000, &[]);
+        let big = &big[..memchr::memrchr(b'\n', &big[..1 << 20]).unwrap() + 1];
+        assert_eq!(piece_ends(big).len(), 9);
         // no line end past the middle: one part
         let mut one = vec![b'1'; 1000];
         one[10] = b'\n';
@@ -276,6 +280,15 @@ mod tests {
             assert_eq!(sp.parse(&whole, 1, &mut rest), (whole.len(), n as u64));
             assert!(!sp.stopped_early);
         }
+        // a slab below PARALLEL_SLAB_BYTES is parsed here alone
+        let small = slab(6000, &[]);
+        let small = &small[..memchr::memrchr(b'\n', &small[..60_000]).unwrap() + 1];
+        let rows = memchr::memchr_iter(b'\n', small).count() as u64;
+        assert!(small.len() < PARALLEL_SLAB_BYTES);
+        let mut sp = SlabParser::new(&p, true);
+        let mut out = Vec::new();
+        assert_eq!(sp.parse(small, 1, &mut out), (small.len(), rows));
+        assert_eq!((sp.offered(), sp.own.is_some()), (0, false));
         // negative control: no thread without permission
         let mut sp = SlabParser::new(&p, false);
         let s = slab(n, &[]);
