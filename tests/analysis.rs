@@ -509,42 +509,58 @@ fn two_seat_tops_pushed_as_a_pair_equal_each_pushed_alone() {
     o.msdv = true;
     let present = [false, false, true];
     let sink = || AnalysisSink::new(fs, present, &o).unwrap();
-    let (mut one_a, mut one_b, mut two_a, mut two_b) = (sink(), sink(), sink(), sink());
     let block = |z: &[f64], start: usize| {
         let mut b = Block::new(present);
         b.channels[2].extend_from_slice(z);
         b.start = start as u64;
         b
     };
-    let mut at = 0;
-    for len in [100, 333, 1000, 4096, 2500, 5000] {
-        let (ba, bb) = (block(&za[at..at + len], at), block(&zb[at..at + len], at));
+    // `lead` samples of a first, alone: a is primed (1 s = 500 samples)
+    // while b is not yet, so the first pairs mix a streaming chain with one
+    // still collecting its priming second
+    for lead in [0, 600] {
+        let (mut one_a, mut one_b, mut two_a, mut two_b) = (sink(), sink(), sink(), sink());
+        if lead > 0 {
+            let first = block(&za[..lead], 0);
+            one_a.push(&first);
+            two_a.push(&first);
+        }
+        let mut at = 0;
+        for len in [100, 333, 1000, 4096, 2500, 5000] {
+            let (ba, bb) = (
+                block(&za[lead + at..lead + at + len], lead + at),
+                block(&zb[at..at + len], at),
+            );
+            one_a.push(&ba);
+            one_b.push(&bb);
+            AnalysisSink::push_two(&mut two_a, &ba, &mut two_b, &bb);
+            at += len;
+        }
+        // the rest: a's in one block, b's split (different lengths: one by one)
+        let (ba, bb) = (
+            block(&za[lead + at..], lead + at),
+            block(&zb[at..at + 10], at),
+        );
         one_a.push(&ba);
         one_b.push(&bb);
         AnalysisSink::push_two(&mut two_a, &ba, &mut two_b, &bb);
-        at += len;
+        let rest = block(&zb[at + 10..], at + 10);
+        one_b.push(&rest);
+        two_b.push(&rest);
+        let info = |n| wbv::analysis::InputInfo::new("t", fs, n);
+        let n = za.len() as u64;
+        let (ra, rb) = (
+            one_a.finish(info(n)).unwrap(),
+            one_b.finish(info(n)).unwrap(),
+        );
+        let (pa, pb) = (
+            two_a.finish(info(n)).unwrap(),
+            two_b.finish(info(n)).unwrap(),
+        );
+        assert!(ra.axes["z"].iso2631_5.is_some() && ra.axes["z"].msdv.is_some());
+        assert!(ra.axes["z"].iso2631_5.as_ref().unwrap().peaks > 5);
+        assert_eq!(ra, pa, "lead {lead}");
+        assert_eq!(rb, pb, "lead {lead}");
+        assert_ne!(ra, rb, "negative control: the two records differ");
     }
-    // the rest: a's in one block, b's split (different lengths: one by one)
-    let (ba, bb) = (block(&za[at..], at), block(&zb[at..at + 10], at));
-    one_a.push(&ba);
-    one_b.push(&bb);
-    AnalysisSink::push_two(&mut two_a, &ba, &mut two_b, &bb);
-    let rest = block(&zb[at + 10..], at + 10);
-    one_b.push(&rest);
-    two_b.push(&rest);
-    let info = |n| wbv::analysis::InputInfo::new("t", fs, n);
-    let n = za.len() as u64;
-    let (ra, rb) = (
-        one_a.finish(info(n)).unwrap(),
-        one_b.finish(info(n)).unwrap(),
-    );
-    let (pa, pb) = (
-        two_a.finish(info(n)).unwrap(),
-        two_b.finish(info(n)).unwrap(),
-    );
-    assert!(ra.axes["z"].iso2631_5.is_some() && ra.axes["z"].msdv.is_some());
-    assert!(ra.axes["z"].iso2631_5.as_ref().unwrap().peaks > 5);
-    assert_eq!(ra, pa);
-    assert_eq!(rb, pb);
-    assert_ne!(ra, rb, "negative control: the two records differ");
 }
