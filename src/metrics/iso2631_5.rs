@@ -868,7 +868,16 @@ mod tests {
         // records of different lengths: one by one, the same again
         let (mut c, mut d) = (pa.accumulator(), pa.accumulator());
         ShockAccumulator::push_pair(&mut c, &mut d, &ra[..100], &rb[..99]);
+        let (mut e, mut f) = (pa.accumulator(), pa.accumulator());
+        e.push(&ra[..100]);
+        f.push(&rb[..99]);
         assert_eq!((c.samples(), d.samples()), (100, 99));
+        assert_eq!((c.state, d.state), (e.state, f.state));
+        // a response of exactly zero opens no peak (as in `push`)
+        let zeros = vec![0.0; 1000];
+        let (mut g, mut h) = (pa.accumulator(), pa.accumulator());
+        ShockAccumulator::push_pair(&mut g, &mut h, &zeros, &zeros);
+        assert_eq!((g.finish().peaks, h.finish().peaks), (0, 0));
     }
 
     #[test]
