@@ -836,10 +836,10 @@ impl AnalysisSink {
         }
     }
 
-    /// [`AnalysisSink::push`] of x and y with their weighting filters run as
-    /// a pair ([`weighting::process_pair`], the same bits) once both chains
-    /// are primed and streaming (IIR) with filters of one shape (Wd, Wd);
-    /// `false`, having done nothing, otherwise.
+    /// [`AnalysisSink::push`] of x and y as a pair of chains
+    /// ([`Chain::run_pair`]: their weighting filters as vector lanes when
+    /// they share a shape, as Wd and Wd do; the same bits) once both are
+    /// primed and streaming (IIR); `false`, having done nothing, otherwise.
     fn push_pair(&mut self, block: &Block) -> bool {
         let n = block.len();
         let [Some(cx), Some(cy), _] = &mut self.chains else {
@@ -850,24 +850,13 @@ impl AnalysisSink {
         if n == 0 || !ready(cx, 0) || !ready(cy, 1) {
             return false;
         }
-        let (Some(fx), Some(fy)) = (cx.filter.as_mut(), cy.filter.as_mut()) else {
-            return false;
-        };
-        cx.scratch.clear();
-        cx.scratch.extend_from_slice(&block.channels[0]);
-        cy.scratch.clear();
-        cy.scratch.extend_from_slice(&block.channels[1]);
-        if !weighting::process_pair(fx, fy, &mut cx.scratch, &mut cy.scratch) {
-            return false;
-        }
-        for (i, chain) in [(0, cx), (1, cy)] {
-            let raw = &block.channels[i];
-            if let Some(q) = chain.quality.as_mut() {
-                q.push(raw, &block.lines);
-            }
-            chain.acc.push(raw, &chain.scratch);
-            chain.push_extras(raw);
-        }
+        let lines = &block.lines[..];
+        Chain::run_pair(
+            cx,
+            cy,
+            (&block.channels[0], lines),
+            (&block.channels[1], lines),
+        );
         true
     }
 

@@ -80,7 +80,7 @@
 //! stress of 0.25 MPa.
 
 use crate::error::{Error, Result};
-use crate::weighting::{design_section, AnalogSection, Complex64, Sos};
+use crate::weighting::{design_section, AnalogSection, Complex64, SectionPair, Sos};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
@@ -373,6 +373,7 @@ impl ShockAccumulator {
     pub fn push(&mut self, raw: &[f64]) {
         for &x in raw {
             let mut v = x;
+            let mut seat = v;
             for k in 0..SECTIONS {
                 let c = &self.plan.sections[k];
                 let s = &mut self.state[k];
@@ -381,18 +382,26 @@ impl ShockAccumulator {
                 s[1] = c.b2 * v - c.a2 * y;
                 v = y;
                 if k == 2 {
-                    // conditioned seat acceleration (5.1.3)
-                    self.seat_peak = self.seat_peak.max(v.abs());
+                    seat = v;
                 }
             }
-            if v > 0.0 {
-                self.in_peak = true;
-                self.current = self.current.max(v);
-            } else if self.in_peak {
-                self.close_peak();
-            }
+            self.observe(seat, v);
         }
         self.n += raw.len() as u64;
+    }
+
+    /// One sample's bookkeeping: `seat` the conditioned seat acceleration
+    /// (after the third section, 5.1.3), `y` the spine response, whose
+    /// positive half-waves are the peaks A_z,i.
+    #[inline(always)]
+    fn observe(&mut self, seat: f64, y: f64) {
+        self.seat_peak = self.seat_peak.max(seat.abs());
+        if y > 0.0 {
+            self.in_peak = true;
+            self.current = self.current.max(y);
+        } else if self.in_peak {
+            self.close_peak();
+        }
     }
 
     /// [`ShockAccumulator::push`] of two records at once, `ra` into `a` and
@@ -410,54 +419,30 @@ impl ShockAccumulator {
             b.push(rb);
             return;
         }
-        let v2 = |x: f64, y: f64| f64x2::from([x, y]);
-        let (pa, pb) = (&a.plan.sections, &b.plan.sections);
-        let c: [[f64x2; 5]; SECTIONS] = std::array::from_fn(|k| {
-            let (p, q) = (pa[k], pb[k]);
-            [
-                v2(p.b0, q.b0),
-                v2(p.b1, q.b1),
-                v2(p.b2, q.b2),
-                v2(p.a1, q.a1),
-                v2(p.a2, q.a2),
-            ]
-        });
-        let mut st: [[f64x2; 2]; SECTIONS] = std::array::from_fn(|k| {
-            [
-                v2(a.state[k][0], b.state[k][0]),
-                v2(a.state[k][1], b.state[k][1]),
-            ]
+        let mut sec: [SectionPair; SECTIONS] = std::array::from_fn(|k| {
+            SectionPair::new(
+                &a.plan.sections[k],
+                &b.plan.sections[k],
+                a.state[k],
+                b.state[k],
+            )
         });
         for (&xa, &xb) in ra.iter().zip(rb) {
-            let mut v = v2(xa, xb);
+            let mut v = f64x2::from([xa, xb]);
             let mut seat = v;
             for k in 0..SECTIONS {
-                let [b0, b1, b2, a1, a2] = c[k];
-                let y = b0 * v + st[k][0];
-                st[k][0] = b1 * v - a1 * y + st[k][1];
-                st[k][1] = b2 * v - a2 * y;
-                v = y;
+                v = sec[k].step(v);
                 if k == 2 {
                     seat = v;
                 }
             }
             let [sa, sb] = seat.to_array();
             let [ya, yb] = v.to_array();
-            for (acc, s, y) in [(&mut *a, sa, ya), (&mut *b, sb, yb)] {
-                // conditioned seat acceleration (5.1.3) and the response peaks
-                acc.seat_peak = acc.seat_peak.max(s.abs());
-                if y > 0.0 {
-                    acc.in_peak = true;
-                    acc.current = acc.current.max(y);
-                } else if acc.in_peak {
-                    acc.close_peak();
-                }
-            }
+            a.observe(sa, ya);
+            b.observe(sb, yb);
         }
         for k in 0..SECTIONS {
-            let [s0, s1] = st[k].map(|v| v.to_array());
-            a.state[k] = [s0[0], s1[0]];
-            b.state[k] = [s0[1], s1[1]];
+            (a.state[k], b.state[k]) = sec[k].states();
         }
         a.n += ra.len() as u64;
         b.n += rb.len() as u64;

@@ -236,6 +236,50 @@ pub fn process_pair(fa: &mut SosFilter, fb: &mut SosFilter, a: &mut [f64], b: &m
     true
 }
 
+/// One generic DF2T section for two records at once (lane 0 `p`, lane 1
+/// `q`, `wide::f64x2`): the step of [`run`]'s generic sections, operation
+/// for operation, so each lane gets the bits of the scalar section. Shared
+/// by [`process_pair`] and the ISO 2631-5 cascade
+/// ([`crate::metrics::iso2631_5::ShockAccumulator::push_pair`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SectionPair {
+    c: [wide::f64x2; 5],
+    s: [wide::f64x2; 2],
+}
+
+impl SectionPair {
+    /// Sections `p` and `q` with their states.
+    pub(crate) fn new(p: &Sos, q: &Sos, sp: [f64; 2], sq: [f64; 2]) -> SectionPair {
+        let v2 = |x: f64, y: f64| wide::f64x2::from([x, y]);
+        SectionPair {
+            c: [
+                v2(p.b0, q.b0),
+                v2(p.b1, q.b1),
+                v2(p.b2, q.b2),
+                v2(p.a1, q.a1),
+                v2(p.a2, q.a2),
+            ],
+            s: [v2(sp[0], sq[0]), v2(sp[1], sq[1])],
+        }
+    }
+
+    /// Filter one sample of each lane.
+    #[inline(always)]
+    pub(crate) fn step(&mut self, v: wide::f64x2) -> wide::f64x2 {
+        let [b0, b1, b2, a1, a2] = self.c;
+        let y = b0 * v + self.s[0];
+        self.s[0] = b1 * v - a1 * y + self.s[1];
+        self.s[1] = b2 * v - a2 * y;
+        y
+    }
+
+    /// The states of lane 0 and lane 1.
+    pub(crate) fn states(&self) -> ([f64; 2], [f64; 2]) {
+        let [s0, s1] = self.s.map(|v| v.to_array());
+        ([s0[0], s1[0]], [s0[1], s1[1]])
+    }
+}
+
 /// [`run`] on two filters of one shape, lane 0 `fa`, lane 1 `fb`.
 #[inline(always)]
 fn pair<const M: usize, const HP: bool, const AP: bool>(
@@ -250,20 +294,10 @@ fn pair<const M: usize, const HP: bool, const AP: bool>(
     let kap = k0 + M;
     let (ca, cb) = (&fa.sections, &fb.sections);
     let (hp_a1, hp_a2) = (v2(ca[0].a1, cb[0].a1), v2(ca[0].a2, cb[0].a2));
-    let mut c = [[f64x2::ZERO; 5]; M];
-    let mut s = [[f64x2::ZERO; 2]; M];
-    for k in 0..M {
-        let (p, q) = (ca[k0 + k], cb[k0 + k]);
-        c[k] = [
-            v2(p.b0, q.b0),
-            v2(p.b1, q.b1),
-            v2(p.b2, q.b2),
-            v2(p.a1, q.a1),
-            v2(p.a2, q.a2),
-        ];
-        let (sa, sb) = (fa.state[k0 + k], fb.state[k0 + k]);
-        s[k] = [v2(sa[0], sb[0]), v2(sa[1], sb[1])];
-    }
+    let mut sec: [SectionPair; M] = std::array::from_fn(|k| {
+        let j = k0 + k;
+        SectionPair::new(&ca[j], &cb[j], fa.state[j], fb.state[j])
+    });
     let mut s_hp = [
         v2(fa.state[0][0], fb.state[0][0]),
         v2(fa.state[0][1], fb.state[0][1]),
@@ -288,11 +322,7 @@ fn pair<const M: usize, const HP: bool, const AP: bool>(
             v = y;
         }
         for k in 0..M {
-            let [b0, b1, b2, a1, a2] = c[k];
-            let y = b0 * v + s[k][0];
-            s[k][0] = b1 * v - a1 * y + s[k][1];
-            s[k][1] = b2 * v - a2 * y;
-            v = y;
+            v = sec[k].step(v);
         }
         if AP {
             let y = ap * v + s_ap;
@@ -310,9 +340,7 @@ fn pair<const M: usize, const HP: bool, const AP: bool>(
         fb.state[0] = [h0[1], h1[1]];
     }
     for k in 0..M {
-        let [p, q] = s[k].map(split);
-        fa.state[k0 + k] = [p[0], q[0]];
-        fb.state[k0 + k] = [p[1], q[1]];
+        (fa.state[k0 + k], fb.state[k0 + k]) = sec[k].states();
     }
     if AP {
         let sa = split(s_ap);

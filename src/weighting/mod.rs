@@ -114,6 +114,7 @@ pub use bands::{third_octave_bands, ThirdOctave};
 pub(crate) use design::design_section;
 pub use design::{Sos, SosPlan, MAX_SECTIONS};
 pub use fft::{weight_fft, weight_fft_held, HOLD_SECONDS};
+pub(crate) use filter::SectionPair;
 pub use filter::{process_pair, SosFilter};
 
 use crate::error::{Error, Result};
