@@ -553,8 +553,12 @@ impl Chain {
                 }
             }
         }
+        if !AxisAccumulator::push_pair(&mut a.acc, &mut b.acc, (ra, &a.scratch), (rb, &b.scratch)) {
+            for (c, raw) in [(&mut *a, ra), (&mut *b, rb)] {
+                c.acc.push(raw, &c.scratch);
+            }
+        }
         for (c, raw) in [(&mut *a, ra), (&mut *b, rb)] {
-            c.acc.push(raw, &c.scratch);
             c.push_beside_shocks(raw);
         }
         match (a.shock.as_mut(), b.shock.as_mut()) {

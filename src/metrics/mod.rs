@@ -265,8 +265,14 @@ impl AxisAccumulator {
             let d = u - shift_u;
             sum_u += d;
             sum_sq_u += d * d;
-            max_u = max_u.max(u);
-            min_u = min_u.min(u);
+            // compare and select (the vector form of AxisAccumulator::push_pair
+            // is the same): of equal values the first stays
+            if u > max_u {
+                max_u = u;
+            }
+            if u < min_u {
+                min_u = u;
+            }
             let w2 = w * w;
             sum_sq += w2;
             sum_4 += w2 * w2;
@@ -296,7 +302,7 @@ impl AxisAccumulator {
                 ring_sum = ring.iter().sum();
             }
             if n >= n_tau as u64 {
-                let ms = ring_sum.max(0.0) / n_tau as f64;
+                let ms = if ring_sum > 0.0 { ring_sum } else { 0.0 } / n_tau as f64;
                 if ms > mtvv_lin {
                     mtvv_lin = ms;
                     mtvv_lin_at = n;
@@ -321,6 +327,173 @@ impl AxisAccumulator {
         (self.ring_pos, self.ring_sum) = (ring_pos, ring_sum);
         (self.mtvv_lin, self.mtvv_lin_at) = (mtvv_lin, mtvv_lin_at);
         (self.exp_state, self.mtvv_exp, self.mtvv_exp_at) = (exp_state, mtvv_exp, mtvv_exp_at);
+    }
+
+    /// [`AxisAccumulator::push`] of two accumulators at once (`a` gets
+    /// `(raw_a, weighted_a)`, `b` the other pair), their sums as the two
+    /// lanes of `wide::f64x2`: the same operations in the same order per
+    /// lane (compares and selects where `push` has them), so each ends in
+    /// the state its own `push` would leave. The x and y axes of a record are pushed together: their
+    /// two running-r.m.s. recursions (eq. 2 and 3) become one chain of
+    /// vector operations instead of two of scalar ones.
+    ///
+    /// Returns `false`, touching nothing, unless the two are in step: the
+    /// same sample count, window, rate, window position, history and
+    /// segment settings, and four slices of one length.
+    pub fn push_pair(
+        a: &mut AxisAccumulator,
+        b: &mut AxisAccumulator,
+        (raw_a, weighted_a): (&[f64], &[f64]),
+        (raw_b, weighted_b): (&[f64], &[f64]),
+    ) -> bool {
+        let len = raw_a.len();
+        let segments_in_step = match (&a.segments, &b.segments) {
+            (None, None) => true,
+            (Some(x), Some(y)) => (x.len, x.n) == (y.len, y.n),
+            _ => false,
+        };
+        if weighted_a.len() != len
+            || raw_b.len() != len
+            || weighted_b.len() != len
+            || a.n != b.n
+            || a.fs != b.fs
+            || a.ring.len() != b.ring.len()
+            || a.ring_pos != b.ring_pos
+            || a.history.is_some() != b.history.is_some()
+            || !segments_in_step
+        {
+            return false;
+        }
+        use wide::{f64x2, CmpGt, CmpLt};
+        let v2 = |x: f64, y: f64| f64x2::from([x, y]);
+        let n_tau = a.ring.len();
+        let per_second = a.fs.round().max(1.0) as u64;
+        if a.n == 0 && len > 0 {
+            a.shift_u = raw_a[0];
+            b.shift_u = raw_b[0];
+        }
+        let shift_u = v2(a.shift_u, b.shift_u);
+        let (exp_decay, exp_gain) = (v2(a.exp_decay, b.exp_decay), v2(a.exp_gain, b.exp_gain));
+        let mut n = a.n;
+        let (mut sum_u, mut sum_sq_u) = (v2(a.sum_u, b.sum_u), v2(a.sum_sq_u, b.sum_sq_u));
+        let (mut max_u, mut min_u) = (v2(a.max_u, b.max_u), v2(a.min_u, b.min_u));
+        let (mut sum_sq, mut sum_4) = (v2(a.sum_sq, b.sum_sq), v2(a.sum_4, b.sum_4));
+        let mut peak = v2(a.peak, b.peak);
+        let mut ring_pos = a.ring_pos;
+        let mut ring_sum = v2(a.ring_sum, b.ring_sum);
+        let mut mtvv_lin = v2(a.mtvv_lin, b.mtvv_lin);
+        let mut mtvv_lin_at = [a.mtvv_lin_at, b.mtvv_lin_at];
+        let mut exp_state = v2(a.exp_state, b.exp_state);
+        let mut mtvv_exp = v2(a.mtvv_exp, b.mtvv_exp);
+        let mut mtvv_exp_at = [a.mtvv_exp_at, b.mtvv_exp_at];
+        let mut seg = match (&a.segments, &b.segments) {
+            (Some(x), Some(y)) => Some((x.n, v2(x.sq, y.sq), v2(x.q4, y.q4))),
+            _ => None,
+        };
+        let seg_len = a.segments.as_ref().map_or(0, |s| s.len);
+        let n_tau_f = v2(n_tau as f64, n_tau as f64);
+        let (ring_a, ring_b) = (&mut a.ring[..], &mut b.ring[..]);
+        let (mut hist_a, mut hist_b) = (a.history.as_mut(), b.history.as_mut());
+        let (mut seg_a, mut seg_b) = (a.segments.as_mut(), b.segments.as_mut());
+        for k in 0..len {
+            let u = v2(raw_a[k], raw_b[k]);
+            let w = v2(weighted_a[k], weighted_b[k]);
+            n += 1;
+            let d = u - shift_u;
+            sum_u += d;
+            sum_sq_u += d * d;
+            max_u = u.cmp_gt(max_u).blend(u, max_u);
+            min_u = u.cmp_lt(min_u).blend(u, min_u);
+            let w2 = w * w;
+            sum_sq += w2;
+            sum_4 += w2 * w2;
+            if let Some((sn, sq, q4)) = seg.as_mut() {
+                *sq += w2;
+                *q4 += w2 * w2;
+                *sn += 1;
+                if *sn == seg_len {
+                    let (sq2, q42) = (sq.to_array(), q4.to_array());
+                    for (sg, lane) in [(seg_a.as_deref_mut(), 0), (seg_b.as_deref_mut(), 1)] {
+                        if let Some(sg) = sg {
+                            sg.out.mean_square.push(sq2[lane] / *sn as f64);
+                            sg.out.dose4.push(q42[lane] / a.fs);
+                        }
+                    }
+                    *sn = 0;
+                    *sq = f64x2::ZERO;
+                    *q4 = f64x2::ZERO;
+                }
+            }
+            let aw_abs = w.abs();
+            peak = aw_abs.cmp_gt(peak).blend(aw_abs, peak);
+            // linear running r.m.s. (eq. 2)
+            let w2s = w2.to_array();
+            ring_sum += w2 - v2(ring_a[ring_pos], ring_b[ring_pos]);
+            ring_a[ring_pos] = w2s[0];
+            ring_b[ring_pos] = w2s[1];
+            ring_pos += 1;
+            if ring_pos == n_tau {
+                ring_pos = 0;
+                ring_sum = v2(ring_a.iter().sum(), ring_b.iter().sum());
+            }
+            if n >= n_tau as u64 {
+                let ms = ring_sum.cmp_gt(f64x2::ZERO).blend(ring_sum, f64x2::ZERO) / n_tau_f;
+                let up = ms.cmp_gt(mtvv_lin).move_mask();
+                if up != 0 {
+                    mtvv_lin = ms.cmp_gt(mtvv_lin).blend(ms, mtvv_lin);
+                    for (lane, at) in mtvv_lin_at.iter_mut().enumerate() {
+                        if up & (1 << lane) != 0 {
+                            *at = n;
+                        }
+                    }
+                }
+                if n.is_multiple_of(per_second) {
+                    let ms = ms.to_array();
+                    for (h, lane) in [(hist_a.as_mut(), 0), (hist_b.as_mut(), 1)] {
+                        if let Some(h) = h {
+                            h.push(ms[lane].sqrt() as f32);
+                        }
+                    }
+                }
+            }
+            // exponential running r.m.s. (eq. 3)
+            exp_state = exp_state * exp_decay + w2 * exp_gain;
+            let up = exp_state.cmp_gt(mtvv_exp).move_mask();
+            if up != 0 {
+                mtvv_exp = exp_state.cmp_gt(mtvv_exp).blend(exp_state, mtvv_exp);
+                for (lane, at) in mtvv_exp_at.iter_mut().enumerate() {
+                    if up & (1 << lane) != 0 {
+                        *at = n;
+                    }
+                }
+            }
+        }
+        if let Some((sn, sq, q4)) = seg {
+            let (sq, q4) = (sq.to_array(), q4.to_array());
+            for (sg, lane) in [(seg_a, 0), (seg_b, 1)] {
+                if let Some(sg) = sg {
+                    (sg.n, sg.sq, sg.q4) = (sn, sq[lane], q4[lane]);
+                }
+            }
+        }
+        let lanes = |v: f64x2| v.to_array();
+        for (acc, lane) in [(&mut *a, 0), (&mut *b, 1)] {
+            acc.n = n;
+            acc.sum_u = lanes(sum_u)[lane];
+            acc.sum_sq_u = lanes(sum_sq_u)[lane];
+            (acc.max_u, acc.min_u) = (lanes(max_u)[lane], lanes(min_u)[lane]);
+            acc.sum_sq = lanes(sum_sq)[lane];
+            acc.sum_4 = lanes(sum_4)[lane];
+            acc.peak = lanes(peak)[lane];
+            acc.ring_pos = ring_pos;
+            acc.ring_sum = lanes(ring_sum)[lane];
+            acc.mtvv_lin = lanes(mtvv_lin)[lane];
+            acc.mtvv_lin_at = mtvv_lin_at[lane];
+            acc.exp_state = lanes(exp_state)[lane];
+            acc.mtvv_exp = lanes(mtvv_exp)[lane];
+            acc.mtvv_exp_at = mtvv_exp_at[lane];
+        }
+        true
     }
 }
 
@@ -420,6 +593,108 @@ mod tests {
         assert!((m.evdv - 1.4 * rms * secs.powf(0.25)).abs() < 1e-12);
         // exponential running r.m.s. of a steady sine approaches the r.m.s. (ripple at 2f)
         assert!((m.mtvv_exponential / rms - 1.0).abs() < 0.05);
+    }
+
+    /// A noisy record with bursts (so the running maxima move late too),
+    /// zeros and negative zeros in it.
+    fn bursty(seed: u64, n: usize) -> Vec<f64> {
+        let mut st = seed;
+        (0..n)
+            .map(|i| {
+                st ^= st << 13;
+                st ^= st >> 7;
+                st ^= st << 17;
+                let u = (st >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+                let burst = if (i / 1500) % 7 == 3 { 6.0 } else { 1.0 };
+                match i % 997 {
+                    0 => 0.0,
+                    1 => -0.0,
+                    _ => burst * u + 9.81 * (seed % 2) as f64,
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn pushed_in_pairs_the_states_are_those_of_single_pushes() {
+        let (fs, n) = (500.0, 23_000);
+        let (ra, rb) = (bursty(7, n), bursty(8, n));
+        let (wa, wb) = (bursty(9, n), bursty(10, n));
+        let make = |history: bool, seg: bool| {
+            let mut a = AxisAccumulator::new(fs, 1.0);
+            if history {
+                a = a.with_history();
+            }
+            if seg {
+                a = a.with_segments(2.5);
+            }
+            a
+        };
+        for (history, seg) in [(false, false), (true, false), (false, true), (true, true)] {
+            // blocks of odd lengths, one of them empty, so block ends fall
+            // everywhere in the ring and the segments
+            let cuts = [0, 1, 0, 333, 4096, 8191, 777, 9602];
+            let (mut a1, mut b1) = (make(history, seg), make(history, seg));
+            let (mut a2, mut b2) = (make(history, seg), make(history, seg));
+            let mut at = 0;
+            for c in cuts {
+                let r = at..(at + c).min(n);
+                a1.push(&ra[r.clone()], &wa[r.clone()]);
+                b1.push(&rb[r.clone()], &wb[r.clone()]);
+                assert!(AxisAccumulator::push_pair(
+                    &mut a2,
+                    &mut b2,
+                    (&ra[r.clone()], &wa[r.clone()]),
+                    (&rb[r.clone()], &wb[r.clone()]),
+                ));
+                at = r.end;
+            }
+            assert_eq!(at, n);
+            // Debug prints every f64 so that it reads back to its bits
+            assert_eq!(format!("{a1:?}"), format!("{a2:?}"));
+            assert_eq!(format!("{b1:?}"), format!("{b2:?}"));
+            assert_eq!(
+                a1.history().map(|h| h.len()),
+                history.then_some(n / 500)
+            );
+        }
+    }
+
+    #[test]
+    fn out_of_step_accumulators_are_not_paired() {
+        let x = bursty(3, 4000);
+        let fresh = || AxisAccumulator::new(1000.0, 1.0);
+        let refuse = |a: &mut AxisAccumulator, b: &mut AxisAccumulator, lb: usize| {
+            let before = (format!("{a:?}"), format!("{b:?}"));
+            let paired = AxisAccumulator::push_pair(a, b, (&x, &x), (&x[..lb], &x[..lb]));
+            assert!(!paired);
+            assert_eq!(before, (format!("{a:?}"), format!("{b:?}")), "touched");
+        };
+        // records of different lengths
+        refuse(&mut fresh(), &mut fresh(), 3999);
+        // one ahead of the other (count and window position)
+        let mut ahead = fresh();
+        ahead.push(&x[..10], &x[..10]);
+        refuse(&mut fresh(), &mut ahead, 4000);
+        // another window, another rate, history or segments on one only
+        refuse(&mut fresh(), &mut AxisAccumulator::new(1000.0, 0.5), 4000);
+        refuse(&mut fresh(), &mut AxisAccumulator::new(999.0, 1.0), 4000);
+        refuse(&mut fresh(), &mut fresh().with_history(), 4000);
+        refuse(&mut fresh().with_segments(1.0), &mut fresh(), 4000);
+        refuse(
+            &mut fresh().with_segments(1.0),
+            &mut fresh().with_segments(2.0),
+            4000,
+        );
+        // in step: paired
+        let (mut a, mut b) = (fresh().with_segments(1.0), fresh().with_segments(1.0));
+        assert!(AxisAccumulator::push_pair(
+            &mut a,
+            &mut b,
+            (&x, &x),
+            (&x, &x)
+        ));
+        assert_eq!(format!("{a:?}"), format!("{b:?}"));
     }
 
     #[test]

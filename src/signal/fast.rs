@@ -232,7 +232,16 @@ impl FastRow {
     ) -> (usize, u64) {
         let mut pos = 0;
         let mut line_no = first_line;
+        let dense = self.dense();
         loop {
+            if let Some(plan) = &dense {
+                let (used, lines) = match self.delim {
+                    Some(d) => plan.run::<false>(&slab[pos..], d, line_no, out),
+                    None => plan.run::<true>(&slab[pos..], b' ', line_no, out),
+                };
+                pos += used;
+                line_no += lines;
+            }
             let rest = &slab[pos..];
             // the straight-line path finds the line end itself (the byte
             // after the last cell used), so most lines need no newline search
@@ -277,6 +286,30 @@ impl FastRow {
             pos += k + 1;
         }
         (pos, line_no - first_line)
+    }
+
+    /// The plan of [`Dense::run`] when the columns are `x,y,z` or
+    /// `time,x,y,z` in that order, all used, else `None`.
+    fn dense(&self) -> Option<Dense> {
+        let (time, axes) = match self.roles[..] {
+            [Role::Time(ft), ref axes @ ..] => (Some(ft), axes),
+            ref axes => (None, axes),
+        };
+        let [Role::Axis(0, fx), Role::Axis(1, fy), Role::Axis(2, fz)] = *axes else {
+            return None;
+        };
+        Some(Dense {
+            time,
+            factors: [fx, fy, fz],
+            // one comparison for "within the bound and finite" (a NaN bound
+            // accepts nothing, as in FastRow::checked)
+            bound: if self.max_accel.is_nan() {
+                f64::NAN
+            } else {
+                self.max_accel.min(f64::MAX)
+            },
+            mark: self.second_mark(),
+        })
     }
 
     /// [`FastRow::parse_line`] of the first `n` bytes of `buf`: the
@@ -600,6 +633,212 @@ impl FastRow {
     }
 }
 
+/// The straight-line rows of the most common layouts, `time,x,y,z` and
+/// `x,y,z` (every column used, in that order): the cells of
+/// [`FastRow::parse_lean_open`] for exactly these roles, unrolled, with the
+/// role of every cell known when the code is compiled instead of looked up
+/// per cell. It accepts what [`FastRow::parse_lean_open`] accepts for such
+/// a layout (one separator byte, or runs of blanks, between cells; the
+/// line ending at its last cell) and gives the same rows; anything else
+/// stops the run and the general loop of [`FastRow::parse_lines`] takes the
+/// line.
+#[derive(Debug, Clone, Copy)]
+struct Dense {
+    /// Factor to seconds of the time column, `None` without one.
+    time: Option<f64>,
+    factors: [f64; 3],
+    /// [`FastRow::checked`]'s bound, at most `f64::MAX` (so within it
+    /// means finite too).
+    bound: f64,
+    /// [`FastRow::second_mark`].
+    mark: u8,
+}
+
+impl Dense {
+    /// Rows of the lines at the start of `slab` while they are such plain
+    /// rows and at least [`OPEN_MIN_BYTES`] remain; returns the bytes and
+    /// lines used (as [`FastRow::parse_lines`]). `BLANKS`: cells are
+    /// separated by runs of blanks (leading blanks allowed), else by `d`.
+    #[inline(never)]
+    fn run<const BLANKS: bool>(
+        &self,
+        slab: &[u8],
+        d: u8,
+        first_line: u64,
+        out: &mut Vec<(u64, f64, [f64; 3])>,
+    ) -> (usize, u64) {
+        let mut pos = 0;
+        let mut line_no = first_line;
+        while slab.len() - pos >= OPEN_MIN_BYTES {
+            let buf = &slab[pos..];
+            let Some((t, v, next)) = self
+                .row_masked::<BLANKS>(buf, d)
+                .or_else(|| self.row::<BLANKS>(buf, d))
+            else {
+                break;
+            };
+            out.push((line_no, t, v));
+            line_no += 1;
+            pos += next;
+        }
+        (pos, line_no - first_line)
+    }
+
+    /// [`Dense::row`] of a line of at most 63 bytes with one separator
+    /// byte between cells and none after the last: the separators and the
+    /// line end are found for the whole line at once (byte compares of
+    /// 16-byte vectors, SSE2 through `wide`), so every cell starts from a
+    /// known index instead of the end of the cell before it, and the next
+    /// line's start does not wait for this line's numbers. `None` for any
+    /// other line (a longer one, more or fewer separators, runs of blanks,
+    /// a cell that is not one number up to its separator), which
+    /// [`Dense::row`] then takes.
+    #[inline(always)]
+    fn row_masked<const BLANKS: bool>(&self, buf: &[u8], d: u8) -> Option<(f64, [f64; 3], usize)> {
+        let (seps, ends) = line_masks::<BLANKS>(buf, d);
+        if ends == 0 {
+            return None;
+        }
+        let nl = ends.trailing_zeros() as usize;
+        let mut seps = seps & ((1u64 << nl) - 1);
+        let cells = 3 + u32::from(self.time.is_some());
+        if seps.count_ones() != cells - 1 {
+            return None;
+        }
+        let mut next_sep = || {
+            let k = seps.trailing_zeros() as usize;
+            seps &= seps.wrapping_sub(1);
+            k
+        };
+        let end = if nl > 0 && buf[nl - 1] == b'\r' {
+            nl - 1
+        } else {
+            nl
+        };
+        let (t, from) = match self.time {
+            Some(f) => {
+                let e = next_sep();
+                (self.exact_cell(buf, 0, e)? * f, e + 1)
+            }
+            None => (f64::NAN, 0),
+        };
+        let ex = next_sep();
+        let ey = next_sep();
+        let x = self.exact_cell(buf, from, ex)? * self.factors[0];
+        let y = self.exact_cell(buf, ex + 1, ey)? * self.factors[1];
+        let z = self.exact_cell(buf, ey + 1, end)? * self.factors[2];
+        if !(x.abs() <= self.bound && y.abs() <= self.bound && z.abs() <= self.bound) {
+            return None;
+        }
+        Some((t, [x, y, z], nl + 1))
+    }
+
+    /// The number of `buf[from..to]`, which must be exactly one
+    /// ([`lean_number`] ending at `to`).
+    #[inline(always)]
+    fn exact_cell(&self, buf: &[u8], from: usize, to: usize) -> Option<f64> {
+        let (x, e) = lean_number(buf, from, self.mark)?;
+        (e == to).then_some(x)
+    }
+
+    /// A cell at `i` and the separator after it; `i` is then the next cell
+    /// (below `n`).
+    #[inline(always)]
+    fn cell<const BLANKS: bool>(&self, buf: &[u8], i: &mut usize, n: usize, d: u8) -> Option<f64> {
+        let blank = |c: u8| c == b' ' || c == b'\t';
+        let (x, e) = lean_number(buf, *i, self.mark)?;
+        if BLANKS {
+            if !blank(buf[e]) {
+                return None;
+            }
+            *i = e + 1;
+            while *i < n && blank(buf[*i]) {
+                *i += 1;
+            }
+            if *i >= n {
+                return None;
+            }
+        } else {
+            if buf[e] != d {
+                return None;
+            }
+            *i = e + 1;
+        }
+        Some(x)
+    }
+
+    /// One row at the start of `buf` (at least [`OPEN_MIN_BYTES`] long):
+    /// time (NaN without a time column), the axes, and the index of the
+    /// next line.
+    #[inline(always)]
+    fn row<const BLANKS: bool>(&self, buf: &[u8], d: u8) -> Option<(f64, [f64; 3], usize)> {
+        let blank = |c: u8| c == b' ' || c == b'\t';
+        // every cell starts below n: its loads stay in bounds
+        let n = buf.len() - LEAN_SLACK;
+        let mut i = 0;
+        if BLANKS {
+            while i < n && blank(buf[i]) {
+                i += 1;
+            }
+            if i >= n {
+                return None;
+            }
+        }
+        let t = match self.time {
+            Some(f) => self.cell::<BLANKS>(buf, &mut i, n, d)? * f,
+            None => f64::NAN,
+        };
+        let x = self.cell::<BLANKS>(buf, &mut i, n, d)? * self.factors[0];
+        let y = self.cell::<BLANKS>(buf, &mut i, n, d)? * self.factors[1];
+        // the last cell: a line end, or the separator of more columns
+        let (z, e) = lean_number(buf, i, self.mark)?;
+        let z = z * self.factors[2];
+        if !(x.abs() <= self.bound && y.abs() <= self.bound && z.abs() <= self.bound) {
+            return None;
+        }
+        let next = match buf[e] {
+            b'\n' => e + 1,
+            b'\r' if buf[e + 1] == b'\n' => e + 2,
+            c if c == d || BLANKS && blank(c) => {
+                let nl = e + memchr::memchr(b'\n', &buf[e..])?;
+                let end = if buf[nl - 1] == b'\r' { nl - 1 } else { nl };
+                if end > MAX_LINE_BYTES {
+                    return None;
+                }
+                nl + 1
+            }
+            _ => return None,
+        };
+        if e > MAX_LINE_BYTES {
+            return None;
+        }
+        Some((t, [x, y, z], next))
+    }
+}
+
+/// The first 64 bytes of `buf` as two bit masks (bit k for byte k): the
+/// separators (`d`, or a blank or tab with `BLANKS`) and the newlines.
+#[inline(always)]
+fn line_masks<const BLANKS: bool>(buf: &[u8], d: u8) -> (u64, u64) {
+    use wide::u8x16;
+    let mut seps = 0u64;
+    let mut ends = 0u64;
+    for k in 0..4 {
+        let mut b = [0u8; 16];
+        b.copy_from_slice(&buf[16 * k..16 * k + 16]);
+        let v = u8x16::new(b);
+        let s = if BLANKS {
+            v.cmp_eq(u8x16::splat(b' ')) | v.cmp_eq(u8x16::splat(b'\t'))
+        } else {
+            v.cmp_eq(u8x16::splat(d))
+        };
+        let bits = |m: u8x16| u64::from(m.move_mask() as u16) << (16 * k);
+        seps |= bits(s);
+        ends |= bits(v.cmp_eq(u8x16::splat(b'\n')));
+    }
+    (seps, ends)
+}
+
 /// Bytes [`FastRow::parse_lean`] needs in its buffer past the line: a
 /// number starting at the line end reads 17 bytes (sign, 8 integer, 8
 /// fraction).
@@ -609,18 +848,6 @@ const LEAN_SLACK: usize = 17;
 /// straight-line path find the line end itself (a longer line, or one
 /// near the end of the slab, is found by the newline search first).
 const OPEN_MIN_BYTES: usize = 512;
-
-/// Eight bytes of `s` from `i` minus `'0'` in every byte, and the length of
-/// the run of digits at the start (0..=8): byte `b` is a digit exactly when
-/// `b - '0'` (mod 256) is below 10 without a borrow, which both `+ 0x76`
-/// (carry into the top bit from 10 on) and the top bit of `b - '0'`
-/// (a borrow) detect, per byte.
-#[inline(always)]
-fn digit_run(s: &[u8], i: usize) -> (u64, usize) {
-    let d = load8(&s[i..i + 8]).wrapping_sub(0x3030_3030_3030_3030);
-    let non = (d.wrapping_add(0x7676_7676_7676_7676) | d) & 0x8080_8080_8080_8080;
-    (d, (non.trailing_zeros() / 8) as usize)
-}
 
 /// The value of the first `k <= 8` digit bytes of `d` (bytes minus `'0'`,
 /// the first lowest), Lemire's eight-digit reduction as in [`digits8`].
@@ -640,8 +867,87 @@ fn digit_value(d: u64, k: usize) -> u64 {
 /// the index just past it; `s` holds 17 bytes from `i`. The integer value,
 /// the fraction and their lengths are those [`FastRow::number`] finds, and
 /// the value is the same [`clinger`] division.
+///
+/// [`short_number`] for the common cell, [`two_load_number`] for the
+/// rest. Measured (the 1-hour log's rows `time,x,y,z` parsed in a loop, in
+/// process): 49 ns per row with [`two_load_number`] alone and the cell loop
+/// of [`FastRow::lean_cells`]; 44 ns with [`short_number`] in front and the
+/// unrolled rows of [`Dense::row`]; 38 ns with [`Dense::row_masked`].
 #[inline(always)]
 fn lean_number(s: &[u8], i: usize, mark: u8) -> Option<(f64, usize)> {
+    if let Some(r) = short_number(s, i, mark) {
+        return Some(r);
+    }
+    two_load_number(s, i, mark)
+}
+
+/// [`lean_number`] of a cell whose digits, mark and end all lie in the
+/// eight bytes after its sign (`0.10368,`, `-0.04757,`, `9.41117\n`): one
+/// load, the mark and the end as the first two non-digits
+/// ([`digit_bytes`]), and one shift to close the gap of the mark, so the
+/// integer and fraction digits are reduced together. `None` for any other
+/// cell ([`two_load_number`] decides).
+#[inline(always)]
+fn short_number(s: &[u8], i: usize, mark: u8) -> Option<(f64, usize)> {
+    let neg = s[i] == b'-';
+    let j = i + usize::from(neg);
+    let x = load8(&s[j..j + 8]);
+    let (t, non) = digit_bytes(x);
+    // the first non-digit: the mark of a decimal, or the end of an integer
+    let p = (non.trailing_zeros() / 8) as usize;
+    if p >= 8 {
+        return None;
+    }
+    let c = (x >> (8 * p)) as u8;
+    if c != b'.' && c != mark {
+        return (p > 0).then(|| (clinger(digit_value(t, p), 0, neg), j + p));
+    }
+    // the end of the fraction: the next non-digit
+    let rest = non & (non - 1);
+    if rest == 0 {
+        return None;
+    }
+    let q = (rest.trailing_zeros() / 8) as usize;
+    let k = q - 1;
+    if k == 0 {
+        return None;
+    }
+    let low = (1u64 << (8 * p)) - 1;
+    let m = digit_value((t & low) | ((t >> 8) & !low), k);
+    Some((clinger(m, q - p - 1, neg), j + q))
+}
+
+/// Eight bytes `x` as `x ^ '0'` in every byte (digits become 0..=9, and no
+/// borrow runs from one byte into the next as with `- '0'`) and the top bit
+/// of every byte that is not a digit: `t` is below 10 exactly when
+/// `((t & 0x7f) + 0x76) | t` has its top bit clear, with no carry between
+/// bytes.
+#[inline(always)]
+fn digit_bytes(x: u64) -> (u64, u64) {
+    let t = x ^ 0x3030_3030_3030_3030;
+    let non = (((t & 0x7f7f_7f7f_7f7f_7f7f) + 0x7676_7676_7676_7676) | t) & 0x8080_8080_8080_8080;
+    (t, non)
+}
+
+/// Eight bytes of `s` from `i` minus `'0'` in every byte, and the length of
+/// the run of digits at the start (0..=8): byte `b` is a digit exactly when
+/// `b - '0'` (mod 256) is below 10 without a borrow, which both `+ 0x76`
+/// (carry into the top bit from 10 on) and the top bit of `b - '0'`
+/// (a borrow) detect, per byte.
+#[inline(always)]
+fn digit_run(s: &[u8], i: usize) -> (u64, usize) {
+    let d = load8(&s[i..i + 8]).wrapping_sub(0x3030_3030_3030_3030);
+    let non = (d.wrapping_add(0x7676_7676_7676_7676) | d) & 0x8080_8080_8080_8080;
+    (d, (non.trailing_zeros() / 8) as usize)
+}
+
+/// [`lean_number`] of a cell that [`short_number`] leaves (one that does
+/// not end in the eight bytes after its sign, `10.09738`, `3600.125`):
+/// eight bytes for the integer digits, eight more for the fraction digits.
+/// This was the only path before [`short_number`], which the unit test
+/// `short_cells_are_those_of_the_two_load_scan` holds to it.
+#[inline(always)]
+fn two_load_number(s: &[u8], i: usize, mark: u8) -> Option<(f64, usize)> {
     let neg = s[i] == b'-';
     let j = i + usize::from(neg);
     let (d, ki) = digit_run(s, j);
@@ -834,13 +1140,29 @@ mod tests {
         ];
         let mut lean_rows = 0;
         for &(delim, decimal_comma) in &layouts {
-            for ncol in 1..=4usize {
-                let roles: Vec<Role> = (0..ncol)
-                    .map(|c| match c {
-                        0 if ncol == 4 => Role::Time(1e-3),
-                        _ => Role::Axis(c % 3, if c == 2 { -9.80665 } else { 1.0 }),
-                    })
-                    .collect();
+            // ncol 5 and 6: `x,y,z` and `time,x,y,z` in that order, the
+            // layouts of Dense (3 and 4 permute the axes)
+            for ncol in 1..=6usize {
+                let roles: Vec<Role> = match ncol {
+                    5 => vec![
+                        Role::Axis(0, 1.0),
+                        Role::Axis(1, 1.0),
+                        Role::Axis(2, -9.80665),
+                    ],
+                    6 => vec![
+                        Role::Time(1e-3),
+                        Role::Axis(0, 1.0),
+                        Role::Axis(1, 0.5),
+                        Role::Axis(2, -9.80665),
+                    ],
+                    _ => (0..ncol)
+                        .map(|c| match c {
+                            0 if ncol == 4 => Role::Time(1e-3),
+                            _ => Role::Axis(c % 3, if c == 2 { -9.80665 } else { 1.0 }),
+                        })
+                        .collect(),
+                };
+                let ncol = roles.len();
                 let p = FastRow {
                     delim,
                     decimal_comma,
@@ -937,7 +1259,64 @@ mod tests {
                 }
             }
         }
-        assert!(lean_rows > 200_000, "{lean_rows}");
+        assert!(lean_rows > 300_000, "{lean_rows}");
+    }
+
+    /// Every cell shape around the limits of the one-load path: where
+    /// [`short_number`] gives a value, [`two_load_number`] gives the same
+    /// bits and end; where it gives none, the fallback decides. Both run
+    /// on cells of 0-9 integer and 0-9 fraction digits, with and without a
+    /// sign, with every end byte that matters (separators, line ends, a
+    /// second mark, an exponent), at the start of 16 bytes of slack.
+    #[test]
+    fn short_cells_are_those_of_the_two_load_scan() {
+        let mut next = xorshift(0xD1B5_4A32_D192_ED03u64);
+        let ends: [&[u8]; 9] = [b",", b";", b" ", b"\t", b"\n", b"\r\n", b".5", b",5", b"e3"];
+        let (mut short, mut both) = (0, 0);
+        for sign in ["", "-", "+"] {
+            for ki in 0..=9 {
+                for kf in 0..=9 {
+                    for mark in [None, Some('.'), Some(',')] {
+                        if mark.is_none() && kf > 0 {
+                            continue;
+                        }
+                        for end in ends {
+                            for _ in 0..3 {
+                                let mut cell = sign.as_bytes().to_vec();
+                                cell.extend((0..ki).map(|_| b'0' + next(10) as u8));
+                                if let Some(m) = mark {
+                                    cell.push(m as u8);
+                                    cell.extend((0..kf).map(|_| b'0' + next(10) as u8));
+                                }
+                                cell.extend_from_slice(end);
+                                cell.extend((0..24).map(|_| b"0123456789.,-"[next(13) as usize]));
+                                for second in [b'.', b','] {
+                                    let reference = two_load_number(&cell, 0, second);
+                                    let bits =
+                                        |r: Option<(f64, usize)>| r.map(|(v, e)| (v.to_bits(), e));
+                                    if let Some(r) = short_number(&cell, 0, second) {
+                                        short += 1;
+                                        assert_eq!(
+                                            bits(Some(r)),
+                                            bits(reference),
+                                            "{:?}",
+                                            String::from_utf8_lossy(&cell)
+                                        );
+                                    }
+                                    assert_eq!(
+                                        bits(lean_number(&cell, 0, second)),
+                                        bits(reference)
+                                    );
+                                    both += usize::from(reference.is_some());
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        // the one-load path takes most cells the scan takes, not all
+        assert!(short > 5_000 && both > short, "{short} {both}");
     }
 
     #[test]

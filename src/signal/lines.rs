@@ -289,9 +289,10 @@ pub(crate) fn clinger(m: u64, frac: usize, neg: bool) -> f64 {
     // m < 2^53 converts exactly through i64 (one instruction; the u64
     // conversion of the x86-64 baseline is a four-instruction sequence)
     let v = (m as i64) as f64 / POW10[frac];
-    // times +-1 (exact, -0 included): the sign stays in the floating-point
-    // unit instead of a round trip through an integer register
-    v * f64::from_bits(1f64.to_bits() | (u64::from(neg) << 63))
+    // the sign bit set by xor (v >= 0, so the same bits as -v, -0 included):
+    // LLVM turned the earlier `v * (+-1.0)` into a branch on the sign,
+    // mispredicted on half the samples of a vibration signal
+    f64::from_bits(v.to_bits() ^ (u64::from(neg) << 63))
 }
 
 fn slow(s: &[u8], decimal_comma: bool) -> Option<f64> {
