@@ -653,10 +653,7 @@ mod tests {
             // Debug prints every f64 so that it reads back to its bits
             assert_eq!(format!("{a1:?}"), format!("{a2:?}"));
             assert_eq!(format!("{b1:?}"), format!("{b2:?}"));
-            assert_eq!(
-                a1.history().map(|h| h.len()),
-                history.then_some(n / 500)
-            );
+            assert_eq!(a1.history().map(|h| h.len()), history.then_some(n / 500));
         }
     }
 

@@ -533,6 +533,14 @@ impl QualityDetector {
             // j is tested when j + 2 < len (and at the end when j + 1 < len)
             let stop = len.saturating_sub(if last { 1 } else { 2 });
             while j < stop {
+                // most samples make no jump: four at a time, without a
+                // branch per sample, up to the group that holds one
+                while j + 4 <= stop && !jump_in(&xs[j - 1..j + 4], thr) {
+                    j += 4;
+                }
+                if j >= stop {
+                    break;
+                }
                 let (a, xj, b1) = (xs[j - 1], xs[j], xs[j + 1]);
                 let da = xj - a;
                 // both kinds need the jump from the left neighbour
@@ -639,6 +647,16 @@ impl QualityDetector {
     }
 }
 
+/// True when a sample of `w[1..]` jumps from the one before it by more
+/// than `thr` (`|w[k] - w[k-1]| > thr`, the first test of
+/// [`QualityDetector::test_spikes`]; a NaN difference is no jump): four
+/// compares or'd together, no branch per sample.
+#[inline(always)]
+fn jump_in(w: &[f64], thr: f64) -> bool {
+    w.windows(2)
+        .fold(false, |any, p| any | ((p[1] - p[0]).abs() > thr))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -725,6 +743,37 @@ mod tests {
             assert_eq!(q.peak_line, Some(2 * 1234 + 7));
             assert_eq!(q.peak_value, Some(x[1234]));
             assert_eq!(q.clipped_run_count + q.flat_run_count + q.dropout_count, 0);
+        }
+    }
+
+    #[test]
+    fn spikes_at_every_offset_of_the_four_sample_groups_are_found() {
+        // test_spikes skips four samples at a time: spikes 2999 samples apart
+        // fall at every offset of those groups, up and down, one or two wide
+        let fs = 500.0;
+        let mut x = vehicle(200_000, fs, 21);
+        let at: Vec<usize> = (0..60).map(|k| 1001 + 2999 * k).collect();
+        for (k, &i) in at.iter().enumerate() {
+            let up = if k % 2 == 0 { 20.0 } else { -20.0 };
+            x[i] += up;
+            if k % 3 == 0 {
+                x[i + 1] += up;
+            }
+        }
+        for block in [1, 5, 4096, 8192] {
+            let opts = QualityOptions {
+                listed: 100,
+                ..QualityOptions::default()
+            };
+            let q = run(&x, fs, block, opts);
+            let found: Vec<u64> = q
+                .spikes
+                .iter()
+                .map(|s| (s.time_s * fs).round() as u64)
+                .collect();
+            let want: Vec<u64> = at.iter().map(|&i| i as u64).collect();
+            assert_eq!(found, want, "block {block}");
+            assert_eq!(q.spike_count, 60);
         }
     }
 
