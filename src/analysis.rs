@@ -1087,7 +1087,6 @@ pub fn analyze_source_threaded(
     let fs = source.sample_rate();
     let present = source.axes();
     let label = source.label();
-    let mut sink = AnalysisSink::new(fs, present, opts)?;
     let full = std::sync::Arc::new(Handoff::<Result<Block>>::new(IN_FLIGHT));
     let (free_tx, free_rx) = std::sync::mpsc::channel::<Block>();
     for _ in 0..IN_FLIGHT {
@@ -1101,7 +1100,7 @@ pub fn analyze_source_threaded(
     if rayon::current_thread_index().is_none() {
         source.lend_hands(full.clone());
     }
-    std::thread::scope(|scope| {
+    let sink = std::thread::scope(|scope| {
         let reader = full.clone();
         scope.spawn(move || {
             // the weighting thread ends at End, however the reader stops
@@ -1138,6 +1137,9 @@ pub fn analyze_source_threaded(
         }
         let _abandon = Abandon(&full);
         let free_tx = free_tx;
+        // the filters are designed while the reader fills the first blocks
+        // (an error here is the one returned, as before any block is read)
+        let mut sink = AnalysisSink::new(fs, present, opts)?;
         loop {
             match full.next() {
                 Next::Item(item) => {
@@ -1152,7 +1154,7 @@ pub fn analyze_source_threaded(
                 Next::End => break,
             }
         }
-        Ok::<(), Error>(())
+        Ok::<AnalysisSink, Error>(sink)
     })?;
     let samples = sink.samples();
     sink.finish(InputInfo::new(label, fs, samples))

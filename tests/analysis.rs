@@ -352,6 +352,27 @@ fn threaded_reader_gives_identical_results() {
 }
 
 #[test]
+fn threaded_options_error_is_returned_while_the_reader_runs() {
+    // the filters are designed after the reader thread starts: a bad option
+    // still comes back as the same error (not a hang, not a reader error),
+    // with the reader stopped though its queue was full
+    let fs = 500.0;
+    let z = noise(fs, 600.0, SEED + 10);
+    for segment in [-1.0, 0.0, f64::NAN] {
+        let o = AnalysisOptions {
+            segment_s: Some(segment),
+            ..AnalysisOptions::default()
+        };
+        let mut one = Record::new(fs, None, None, Some(z.clone())).with_block_len(64);
+        let want = wbv::analysis::analyze_source(&mut one, &o, None).unwrap_err();
+        let mut rec = Record::new(fs, None, None, Some(z.clone())).with_block_len(64);
+        let got = wbv::analysis::analyze_source_threaded(&mut rec, &o, None).unwrap_err();
+        assert_eq!(got.to_string(), want.to_string());
+        assert!(got.to_string().contains("segment length"), "{got}");
+    }
+}
+
+#[test]
 fn the_table_names_the_method_and_running_rms() {
     // what a user copies out with the numbers: which method produced them
     for (m, word) in [
