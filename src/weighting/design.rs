@@ -50,6 +50,35 @@ impl Sos {
     }
 }
 
+/// Designs kept by [`SosPlan::design`] (the oldest goes first).
+pub const PLAN_CACHE: usize = 32;
+
+/// The designs [`SosPlan::design`] keeps, newest last.
+static PLANS: std::sync::Mutex<Vec<SosPlan>> = std::sync::Mutex::new(Vec::new());
+
+/// The kept design of `w` at exactly `fs`, if any.
+fn cached(w: Weighting, fs: f64) -> Option<SosPlan> {
+    let plans = PLANS
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    plans
+        .iter()
+        .rev()
+        .find(|p| p.weighting == w && p.fs.to_bits() == fs.to_bits())
+        .copied()
+}
+
+/// Keep `plan`, dropping the oldest beyond [`PLAN_CACHE`].
+fn remember(plan: SosPlan) {
+    let mut plans = PLANS
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    if plans.len() >= PLAN_CACHE {
+        plans.remove(0);
+    }
+    plans.push(plan);
+}
+
 /// An immutable digital design of one weighting at one sample rate: up to
 /// [`MAX_SECTIONS`] second-order sections, no heap (cheap `Copy`/`Clone`,
 /// `Send + Sync`).
@@ -64,6 +93,13 @@ pub struct SosPlan {
 
 impl SosPlan {
     /// Design `w` for sample rate `fs` (Hz).
+    ///
+    /// A design is a pure function of `(w, fs)` and costs ~46 M
+    /// instructions (~5 ms: the fits evaluate responses on frequency grids),
+    /// more than reading and weighting a one-minute 1 kHz log, so the last
+    /// [`PLAN_CACHE`] designs of the process are kept and a repeat is a
+    /// copy of the same plan (the x and y axes of a log, every log of a
+    /// batch at one rate, every seat top of a comparison).
     ///
     /// Errors: [`Error::SampleRate`] if `fs` is not finite and positive, or
     /// if `fs <= w.min_sample_rate()` (the Nyquist frequency would not
@@ -93,6 +129,16 @@ impl SosPlan {
                 ),
             });
         }
+        if let Some(plan) = cached(w, fs) {
+            return Ok(plan);
+        }
+        let plan = Self::design_anew(w, fs)?;
+        remember(plan);
+        Ok(plan)
+    }
+
+    /// [`SosPlan::design`] without the cache (`fs` checked by the caller).
+    fn design_anew(w: Weighting, fs: f64) -> Result<SosPlan> {
         let analog = analog_sections(w);
         let mut sections = [Sos::default(); MAX_SECTIONS];
         // Fit emphasis up to 1.5x the upper edge of the top band of the
@@ -596,6 +642,33 @@ mod tests {
             assert!((r.re - rho).abs() < 1e-9, "{rho} -> {r}");
         }
         assert!(sigma_to_zero(Complex64::new(0.5, 0.0)).is_none());
+    }
+
+    #[test]
+    fn a_kept_design_is_the_design() {
+        // Debug prints every coefficient so that it reads back to its bits
+        let bits = |p: &SosPlan| format!("{p:?}");
+        for w in [Weighting::Wd, Weighting::Wk, Weighting::Wf] {
+            for fs in [200.0, 1000.0, 1234.567] {
+                let fresh = SosPlan::design_anew(w, fs).unwrap();
+                let first = SosPlan::design(w, fs).unwrap();
+                let again = SosPlan::design(w, fs).unwrap();
+                assert_eq!((bits(&first), bits(&again)), (bits(&fresh), bits(&fresh)));
+            }
+        }
+        // a rate only this test uses, then more distinct designs than are
+        // kept: it is gone (other tests only add designs), and designed
+        // again it is the same
+        let (w, fs0) = (Weighting::Wk, 987.654_321);
+        let first = SosPlan::design(w, fs0).unwrap();
+        for k in 0..PLAN_CACHE {
+            SosPlan::design(w, 600.0 + 7.77 * k as f64).unwrap();
+        }
+        assert!(cached(w, fs0).is_none());
+        assert_eq!(bits(&SosPlan::design(w, fs0).unwrap()), bits(&first));
+        // errors are not kept
+        assert!(SosPlan::design(w, 10.0).is_err());
+        assert!(cached(w, 10.0).is_none());
     }
 
     #[test]
