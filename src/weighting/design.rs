@@ -295,36 +295,39 @@ fn align_phase(plan: &mut SosPlan) {
             (f, base.response(f) / w.analog_response(f), w.factor(f))
         })
         .collect();
-    let candidate = |tau: f64| -> SosPlan {
-        let mut p = base;
-        let (d_int, frac) = if tau < 0.1 {
-            (0, 0.0)
-        } else if tau < 0.5 {
-            (0, tau)
-        } else {
-            let d = (tau - 0.5).floor();
-            (d as usize, tau - d)
+    // per band, what every candidate shares: z^-1, the product of the base
+    // sections (the fold of SosPlan::response up to the sections a
+    // candidate adds), z^-D for D = 0..=2 and the base response; a
+    // candidate's response is then the same product in the same order as
+    // SosPlan::response would form it, so the same bits, without 600
+    // evaluations of every section per band
+    let shared: Vec<(Complex64, Complex64, [Complex64; 3], Complex64)> = bands
+        .iter()
+        .map(|&(f, _, _)| {
+            let w = 2.0 * PI * f / base.fs;
+            let zi = Complex64::from_polar(1.0, -w);
+            let fold = base
+                .sections()
+                .iter()
+                .fold(Complex64::new(1.0, 0.0), |acc, s| acc * s.eval(zi));
+            let delays = [0.0, 1.0, 2.0].map(|d: f64| Complex64::from_polar(1.0, -w * d));
+            (zi, fold, delays, base.response(f))
+        })
+        .collect();
+    let response =
+        |p: &SosPlan, (zi, fold, delays, _): &(Complex64, Complex64, [Complex64; 3], Complex64)| {
+            let h = p.sections()[base.len..]
+                .iter()
+                .fold(*fold, |acc, s| acc * s.eval(*zi));
+            h * delays[p.delay]
         };
-        if frac > 0.0 {
-            let a = (1.0 - frac) / (1.0 + frac);
-            p.sections[p.len] = Sos {
-                b0: a,
-                b1: 1.0,
-                b2: 0.0,
-                a1: a,
-                a2: 0.0,
-            };
-            p.len += 1;
-        }
-        p.delay = d_int.min(2);
-        p
-    };
     let cost = |p: &SosPlan| -> f64 {
         bands
             .iter()
-            .map(|&(f, ratio, wt)| {
+            .zip(&shared)
+            .map(|(&(_, ratio, wt), sh)| {
                 // Phase of the added delay only (the base ratio is fixed).
-                let extra = p.response(f) / base.response(f);
+                let extra = response(p, sh) / sh.3;
                 let e = (ratio * extra).arg();
                 wt * e * e
             })
@@ -332,13 +335,41 @@ fn align_phase(plan: &mut SosPlan) {
     };
     let mut best = (cost(&base), base);
     for i in 1..=600 {
-        let p = candidate(i as f64 * 0.005);
+        let p = delayed(base, i as f64 * 0.005);
         let c = cost(&p);
         if c < best.0 {
             best = (c, p);
         }
     }
     *plan = best.1;
+}
+
+/// `base` with the alignment delay `tau` samples appended (see
+/// [`align_phase`]): an integer delay line of up to 2 samples and a
+/// first-order Thiran all-pass for the fraction (none below 0.1 sample).
+fn delayed(base: SosPlan, tau: f64) -> SosPlan {
+    let mut p = base;
+    let (d_int, frac) = if tau < 0.1 {
+        (0, 0.0)
+    } else if tau < 0.5 {
+        (0, tau)
+    } else {
+        let d = (tau - 0.5).floor();
+        (d as usize, tau - d)
+    };
+    if frac > 0.0 {
+        let a = (1.0 - frac) / (1.0 + frac);
+        p.sections[p.len] = Sos {
+            b0: a,
+            b1: 1.0,
+            b2: 0.0,
+            a1: a,
+            a2: 0.0,
+        };
+        p.len += 1;
+    }
+    p.delay = d_int.min(2);
+    p
 }
 
 /// Digital poles of `d0 + d1 s + d2 s^2` by matched pole mapping
@@ -669,6 +700,71 @@ mod tests {
         // errors are not kept
         assert!(SosPlan::design(w, 10.0).is_err());
         assert!(cached(w, 10.0).is_none());
+    }
+
+    /// [`align_phase`] evaluates every candidate from per-band products
+    /// shared by all; the reference evaluates [`SosPlan::response`] of the
+    /// candidate and of the base anew each time, as it was written first.
+    /// Same plan, bit for bit, for every weighting at 12 rates.
+    #[test]
+    fn phase_alignment_equals_the_plain_evaluation() {
+        fn reference(plan: &mut SosPlan) {
+            let base = *plan;
+            let w = plan.weighting;
+            let (lo, hi) = w.band_range();
+            let bands: Vec<(f64, Complex64, f64)> = (lo..=hi)
+                .map(|n| {
+                    let f = super::super::ThirdOctave::from_index(n).exact_hz;
+                    (f, base.response(f) / w.analog_response(f), w.factor(f))
+                })
+                .collect();
+            let cost = |p: &SosPlan| -> f64 {
+                bands
+                    .iter()
+                    .map(|&(f, ratio, wt)| {
+                        let e = (ratio * (p.response(f) / base.response(f))).arg();
+                        wt * e * e
+                    })
+                    .sum()
+            };
+            let mut best = (cost(&base), base);
+            for i in 1..=600 {
+                let p = delayed(base, i as f64 * 0.005);
+                let c = cost(&p);
+                if c < best.0 {
+                    best = (c, p);
+                }
+            }
+            *plan = best.1;
+        }
+        let mut delays = std::collections::BTreeSet::new();
+        for w in Weighting::ALL {
+            for fs in [
+                100.0, 256.0, 400.0, 500.0, 1000.0, 1024.0, 1234.567, 2000.0, 2400.0, 4096.0,
+                5000.0, 10_000.0,
+            ] {
+                let Ok(plan) = SosPlan::design_anew(w, fs) else {
+                    continue;
+                };
+                // the plan before its alignment: the delay it got removed
+                let mut base = plan;
+                base.delay = 0;
+                if base.len > 0
+                    && base.sections[base.len - 1].b1 == 1.0
+                    && base.sections[base.len - 1].b2 == 0.0
+                {
+                    base.len -= 1;
+                }
+                let (mut a, mut b) = (base, base);
+                align_phase(&mut a);
+                reference(&mut b);
+                assert_eq!(format!("{a:?}"), format!("{b:?}"), "{w:?} {fs}");
+                assert_eq!(format!("{a:?}"), format!("{plan:?}"), "{w:?} {fs}");
+                delays.insert((a.delay, a.len - base.len));
+            }
+        }
+        // the candidates that won include integer delays and all-passes
+        assert!(delays.len() >= 3, "{delays:?}");
     }
 
     #[test]
