@@ -1319,6 +1319,137 @@ mod tests {
         assert!(short > 5_000 && both > short, "{short} {both}");
     }
 
+    /// `Dense` is the plan of exactly `x,y,z` and `time,x,y,z` in order.
+    #[test]
+    fn dense_rows_for_the_common_layouts_only() {
+        let with = |roles: Vec<Role>| FastRow { roles, ..plain() }.dense().is_some();
+        let (t, x, y, z) = (
+            Role::Time(1.0),
+            Role::Axis(0, 1.0),
+            Role::Axis(1, 2.0),
+            Role::Axis(2, -1.0),
+        );
+        assert!(with(vec![t, x, y, z]));
+        assert!(with(vec![x, y, z]));
+        for roles in [
+            vec![t, x, y],
+            vec![x, y],
+            vec![t, z],
+            vec![t, y, x, z],
+            vec![x, t, y, z],
+            vec![t, x, y, z, Role::Axis(2, 1.0)],
+            vec![t, x, Role::Skip, y, z],
+        ] {
+            assert!(!with(roles.clone()), "{roles:?}");
+        }
+        let d = FastRow {
+            roles: vec![t, x, y, z],
+            max_accel: 50.0,
+            ..plain()
+        }
+        .dense()
+        .unwrap();
+        assert_eq!(
+            (d.time, d.factors, d.bound),
+            (Some(1.0), [1.0, 2.0, -1.0], 50.0)
+        );
+    }
+
+    /// Where `Dense::row_masked` takes a line it gives the row of
+    /// `Dense::row`, and it takes every plain line of at most 63 bytes:
+    /// random rows of both layouts, comma, `;` with decimal comma and
+    /// blank separated, with odd lines (extra columns, trailing blanks,
+    /// runs of blanks, a `\r` inside, long cells, lines over 63 bytes).
+    #[test]
+    fn masked_rows_are_those_of_the_unrolled_rows() {
+        let mut next = xorshift(0x94D0_49BB_1331_11EBu64);
+        let mut masked = 0;
+        for (delim, decimal_comma) in [(Some(b','), false), (Some(b';'), true), (None, false)] {
+            for time in [false, true] {
+                let mut roles = vec![Role::Axis(0, 1.0), Role::Axis(1, 1.0), Role::Axis(2, 9.5)];
+                if time {
+                    roles.insert(0, Role::Time(0.5));
+                }
+                let p = FastRow {
+                    delim,
+                    decimal_comma,
+                    roles,
+                    max_accel: 1e4,
+                    ..plain()
+                };
+                let dense = p.dense().unwrap();
+                let sep = delim.map_or(b' ', |d| d);
+                let mark = if decimal_comma { b',' } else { b'.' };
+                for _ in 0..20_000 {
+                    let odd = next(3) == 0;
+                    let mut line = Vec::new();
+                    for c in 0..3 + usize::from(time) {
+                        if c > 0 {
+                            line.push(sep);
+                            if odd && next(6) == 0 {
+                                line.push(sep);
+                            }
+                        }
+                        if next(2) == 0 {
+                            line.push(b'-');
+                        }
+                        let ki = if odd && next(8) == 0 {
+                            9
+                        } else {
+                            next(5) as usize
+                        };
+                        line.extend((0..ki).map(|_| b'0' + next(10) as u8));
+                        if ki == 0 || next(4) > 0 {
+                            line.push(mark);
+                            line.extend((0..1 + next(7)).map(|_| b'0' + next(10) as u8));
+                        }
+                    }
+                    if odd {
+                        match next(4) {
+                            0 => line.extend_from_slice(&[sep, b'7']),
+                            1 => line.push(sep),
+                            2 => line.push(b'\r'),
+                            _ => line.extend_from_slice(&[sep; 40]),
+                        }
+                    }
+                    if next(4) == 0 {
+                        line.push(b'\r');
+                    }
+                    line.push(b'\n');
+                    let plain_short = !odd && line.len() <= 64;
+                    line.resize(OPEN_MIN_BYTES + 64, b'5');
+                    let bits = |r: Option<(f64, [f64; 3], usize)>| {
+                        r.map(|(t, v, e)| (t.to_bits(), v.map(f64::to_bits), e))
+                    };
+                    let (m, r) = match delim {
+                        Some(d) => (
+                            dense.row_masked::<false>(&line, d),
+                            dense.row::<false>(&line, d),
+                        ),
+                        None => (
+                            dense.row_masked::<true>(&line, b' '),
+                            dense.row::<true>(&line, b' '),
+                        ),
+                    };
+                    if m.is_some() {
+                        masked += 1;
+                        assert_eq!(
+                            bits(m),
+                            bits(r),
+                            "{:?}",
+                            String::from_utf8_lossy(&line[..70])
+                        );
+                    }
+                    // a plain line the unrolled row takes, the masks take too
+                    if plain_short && r.is_some() {
+                        assert!(m.is_some(), "{:?}", String::from_utf8_lossy(&line[..70]));
+                    }
+                }
+            }
+        }
+        assert!(masked > 50_000, "{masked}");
+    }
+
     #[test]
     fn rows_and_declines() {
         let mut p = FastRow {
