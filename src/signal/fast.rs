@@ -1450,6 +1450,30 @@ mod tests {
         assert!(masked > 50_000, "{masked}");
     }
 
+    /// A dense row with more columns after z ends at its newline: a line
+    /// of exactly [`MAX_LINE_BYTES`] before its `\r\n` is taken, one byte
+    /// more is left to the line-by-line path (which reports it).
+    #[test]
+    fn dense_row_with_more_columns_up_to_the_line_limit() {
+        let p = FastRow {
+            roles: vec![Role::Axis(0, 1.0), Role::Axis(1, 1.0), Role::Axis(2, 1.0)],
+            ..plain()
+        };
+        let dense = p.dense().unwrap();
+        for (extra, taken) in [(0, true), (1, false)] {
+            let mut line = b"0.5,0.25,9.5,".to_vec();
+            line.resize(MAX_LINE_BYTES + extra, b'1');
+            line.extend_from_slice(b"\r\n0.1,0.2,0.3\n");
+            line.resize(line.len() + OPEN_MIN_BYTES, b'\n');
+            let r = dense.row::<false>(&line, b',');
+            assert_eq!(
+                r.map(|r| r.2),
+                taken.then_some(MAX_LINE_BYTES + 2),
+                "extra {extra}"
+            );
+        }
+    }
+
     #[test]
     fn rows_and_declines() {
         let mut p = FastRow {
