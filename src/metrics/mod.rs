@@ -683,6 +683,12 @@ mod tests {
             &mut fresh().with_segments(2.0),
             4000,
         );
+        // only the count differs (a whole window pushed: the same window
+        // position), only the rate differs (the same window length)
+        let mut wrapped = fresh();
+        wrapped.push(&x[..1000], &x[..1000]);
+        refuse(&mut fresh(), &mut wrapped, 4000);
+        refuse(&mut fresh(), &mut AxisAccumulator::new(1000.4, 1.0), 4000);
         // in step: paired
         let (mut a, mut b) = (fresh().with_segments(1.0), fresh().with_segments(1.0));
         assert!(AxisAccumulator::push_pair(

@@ -747,6 +747,15 @@ mod tests {
     }
 
     #[test]
+    fn a_jump_is_a_difference_beyond_the_threshold() {
+        assert!(!jump_in(&[1.0, 1.5, 1.0, 0.5, 1.0], 0.5));
+        assert!(jump_in(&[1.0, 1.5, 1.0, 0.5, 1.51], 0.5));
+        assert!(jump_in(&[3.0, 1.0, 1.0, 1.0, 1.0], 0.5));
+        assert!(!jump_in(&[1.0, f64::NAN, 1.0, 1.0, 1.0], 0.5));
+        assert!(!jump_in(&[7.0; 5], 0.0));
+    }
+
+    #[test]
     fn spikes_at_every_offset_of_the_four_sample_groups_are_found() {
         // test_spikes skips four samples at a time: spikes 2999 samples apart
         // fall at every offset of those groups, up and down, one or two wide
