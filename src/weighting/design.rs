@@ -767,6 +767,33 @@ mod tests {
         assert!(delays.len() >= 3, "{delays:?}");
     }
 
+    /// The delay `delayed` appends is `tau` samples at low frequencies
+    /// (integer line plus Thiran all-pass), none below 0.1 sample, and it
+    /// leaves the magnitude alone.
+    #[test]
+    fn the_appended_delay_is_tau() {
+        let base = SosPlan::design_anew(Weighting::Wk, 1000.0).unwrap();
+        let mut base = base;
+        (base.delay, base.len) = (
+            0,
+            base.len - usize::from(base.sections[base.len - 1].b2 == 0.0),
+        );
+        let f = 0.05;
+        let w = 2.0 * PI * f / 1000.0;
+        for tau in [0.05, 0.1, 0.3, 0.49, 0.5, 0.75, 1.2, 1.5, 2.4, 2.5, 3.0] {
+            let p = delayed(base, tau);
+            let extra = p.response(f) / base.response(f);
+            let want = if tau < 0.1 { 0.0 } else { tau };
+            assert!(
+                (-extra.arg() / w - want).abs() < 1e-6,
+                "tau {tau}: {}",
+                -extra.arg() / w
+            );
+            assert!((extra.norm() - 1.0).abs() < 1e-12);
+            assert!(p.delay <= 2 && p.len <= base.len + 1);
+        }
+    }
+
     #[test]
     fn low_rate_rejected() {
         assert!(matches!(
