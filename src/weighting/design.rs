@@ -94,9 +94,11 @@ pub struct SosPlan {
 impl SosPlan {
     /// Design `w` for sample rate `fs` (Hz).
     ///
-    /// A design is a pure function of `(w, fs)` and costs ~46 M
-    /// instructions (~5 ms: the fits evaluate responses on frequency grids),
-    /// more than reading and weighting a one-minute 1 kHz log, so the last
+    /// A design is a pure function of `(w, fs)` and costs about 5 M
+    /// instructions (the fits and the phase alignment evaluate responses on
+    /// frequency grids; 23 M before the alignment shared its per-band
+    /// products), a sizeable part of reading and weighting a one-minute
+    /// 1 kHz log, so the last
     /// [`PLAN_CACHE`] designs of the process are kept and a repeat is a
     /// copy of the same plan (the x and y axes of a log, every log of a
     /// batch at one rate, every seat top of a comparison).
