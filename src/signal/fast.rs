@@ -637,9 +637,10 @@ impl FastRow {
 /// `x,y,z` (every column used, in that order): the cells of
 /// [`FastRow::parse_lean_open`] for exactly these roles, unrolled, with the
 /// role of every cell known when the code is compiled instead of looked up
-/// per cell. It accepts what [`FastRow::parse_lean_open`] accepts for such
-/// a layout (one separator byte, or runs of blanks, between cells; the
-/// line ending at its last cell) and gives the same rows; anything else
+/// per cell, and the cells found from masks of the line
+/// ([`Dense::row_masked`]). It accepts a part of what
+/// [`FastRow::parse_lean_open`] accepts for such a layout (lines of at most
+/// 63 bytes, without extra columns) and gives the same rows; anything else
 /// stops the run and the general loop of [`FastRow::parse_lines`] takes the
 /// line.
 #[derive(Debug, Clone, Copy)]
@@ -671,10 +672,7 @@ impl Dense {
         let mut line_no = first_line;
         while slab.len() - pos >= OPEN_MIN_BYTES {
             let buf = &slab[pos..];
-            let Some((t, v, next)) = self
-                .row_masked::<BLANKS>(buf, d)
-                .or_else(|| self.row::<BLANKS>(buf, d))
-            else {
+            let Some((t, v, next)) = self.row_masked::<BLANKS>(buf, d) else {
                 break;
             };
             out.push((line_no, t, v));
@@ -684,15 +682,19 @@ impl Dense {
         (pos, line_no - first_line)
     }
 
-    /// [`Dense::row`] of a line of at most 63 bytes with one separator
-    /// byte between cells and none after the last: the separators and the
-    /// line end are found for the whole line at once (byte compares of
-    /// 16-byte vectors, SSE2 through `wide`), so every cell starts from a
-    /// known index instead of the end of the cell before it, and the next
-    /// line's start does not wait for this line's numbers. `None` for any
-    /// other line (a longer one, more or fewer separators, runs of blanks,
-    /// a cell that is not one number up to its separator), which
-    /// [`Dense::row`] then takes.
+    /// The row of a line of at most 63 bytes at the start of `buf`, and
+    /// the index of the next line. The separators and the line end are
+    /// found for the whole line at once (byte compares of 16-byte vectors,
+    /// SSE2 through `wide`), so every cell starts from a known index
+    /// instead of the end of the cell before it, and the next line's start
+    /// does not wait for this line's numbers. With `d`, cells are separated
+    /// by exactly one `d` and none follows the last; with `BLANKS`, cells
+    /// are the runs of other bytes between runs of blanks (leading and
+    /// trailing blanks allowed, as in [`FastRow::parse_lean_open`]). Every
+    /// cell must be exactly one number ([`Dense::exact_cell`]); `None` for
+    /// any other line (a longer one, another number of cells, an extra
+    /// column), which the general loop of [`FastRow::parse_lines`] then
+    /// takes.
     #[inline(always)]
     fn row_masked<const BLANKS: bool>(&self, buf: &[u8], d: u8) -> Option<(f64, [f64; 3], usize)> {
         let (seps, ends) = line_masks::<BLANKS>(buf, d);
@@ -700,33 +702,48 @@ impl Dense {
             return None;
         }
         let nl = ends.trailing_zeros() as usize;
-        let mut seps = seps & ((1u64 << nl) - 1);
-        let cells = 3 + u32::from(self.time.is_some());
-        if seps.count_ones() != cells - 1 {
-            return None;
-        }
-        let mut next_sep = || {
-            let k = seps.trailing_zeros() as usize;
-            seps &= seps.wrapping_sub(1);
-            k
-        };
         let end = if nl > 0 && buf[nl - 1] == b'\r' {
             nl - 1
         } else {
             nl
         };
-        let (t, from) = match self.time {
-            Some(f) => {
-                let e = next_sep();
-                (self.exact_cell(buf, 0, e)? * f, e + 1)
-            }
-            None => (f64::NAN, 0),
+        // bit k of `stops`: a cell ends just before byte k; of `starts`
+        // (runs of blanks only; else a cell starts after the stop before)
+        let (mut starts, mut stops) = if BLANKS {
+            let body = !seps & ((1u64 << end) - 1);
+            (body & !(body << 1), (body & !(body >> 1)) << 1)
+        } else {
+            (0, (seps & ((1u64 << nl) - 1)) | (1u64 << end))
         };
-        let ex = next_sep();
-        let ey = next_sep();
-        let x = self.exact_cell(buf, from, ex)? * self.factors[0];
-        let y = self.exact_cell(buf, ex + 1, ey)? * self.factors[1];
-        let z = self.exact_cell(buf, ey + 1, end)? * self.factors[2];
+        let cells = 3 + u32::from(self.time.is_some());
+        if stops.count_ones() != cells || BLANKS && starts.count_ones() != cells {
+            return None;
+        }
+        let mut after = 0;
+        let mut cell = || {
+            let to = stops.trailing_zeros() as usize;
+            stops &= stops.wrapping_sub(1);
+            let from = if BLANKS {
+                let k = starts.trailing_zeros() as usize;
+                starts &= starts.wrapping_sub(1);
+                k
+            } else {
+                after
+            };
+            after = to + 1;
+            (from, to)
+        };
+        let t = match self.time {
+            Some(f) => {
+                let (from, to) = cell();
+                self.exact_cell(buf, from, to)? * f
+            }
+            None => f64::NAN,
+        };
+        let [cx, cy, cz] = [cell(), cell(), cell()];
+        let x = self.exact_cell(buf, cx.0, cx.1)? * self.factors[0];
+        let y = self.exact_cell(buf, cy.0, cy.1)? * self.factors[1];
+        let z = self.exact_cell(buf, cz.0, cz.1)? * self.factors[2];
         if !(x.abs() <= self.bound && y.abs() <= self.bound && z.abs() <= self.bound) {
             return None;
         }
@@ -739,80 +756,6 @@ impl Dense {
     fn exact_cell(&self, buf: &[u8], from: usize, to: usize) -> Option<f64> {
         let (x, e) = lean_number(buf, from, self.mark)?;
         (e == to).then_some(x)
-    }
-
-    /// A cell at `i` and the separator after it; `i` is then the next cell
-    /// (below `n`).
-    #[inline(always)]
-    fn cell<const BLANKS: bool>(&self, buf: &[u8], i: &mut usize, n: usize, d: u8) -> Option<f64> {
-        let blank = |c: u8| c == b' ' || c == b'\t';
-        let (x, e) = lean_number(buf, *i, self.mark)?;
-        if BLANKS {
-            if !blank(buf[e]) {
-                return None;
-            }
-            *i = e + 1;
-            while *i < n && blank(buf[*i]) {
-                *i += 1;
-            }
-            if *i >= n {
-                return None;
-            }
-        } else {
-            if buf[e] != d {
-                return None;
-            }
-            *i = e + 1;
-        }
-        Some(x)
-    }
-
-    /// One row at the start of `buf` (at least [`OPEN_MIN_BYTES`] long):
-    /// time (NaN without a time column), the axes, and the index of the
-    /// next line.
-    #[inline(always)]
-    fn row<const BLANKS: bool>(&self, buf: &[u8], d: u8) -> Option<(f64, [f64; 3], usize)> {
-        let blank = |c: u8| c == b' ' || c == b'\t';
-        // every cell starts below n: its loads stay in bounds
-        let n = buf.len() - LEAN_SLACK;
-        let mut i = 0;
-        if BLANKS {
-            while i < n && blank(buf[i]) {
-                i += 1;
-            }
-            if i >= n {
-                return None;
-            }
-        }
-        let t = match self.time {
-            Some(f) => self.cell::<BLANKS>(buf, &mut i, n, d)? * f,
-            None => f64::NAN,
-        };
-        let x = self.cell::<BLANKS>(buf, &mut i, n, d)? * self.factors[0];
-        let y = self.cell::<BLANKS>(buf, &mut i, n, d)? * self.factors[1];
-        // the last cell: a line end, or the separator of more columns
-        let (z, e) = lean_number(buf, i, self.mark)?;
-        let z = z * self.factors[2];
-        if !(x.abs() <= self.bound && y.abs() <= self.bound && z.abs() <= self.bound) {
-            return None;
-        }
-        let next = match buf[e] {
-            b'\n' => e + 1,
-            b'\r' if buf[e + 1] == b'\n' => e + 2,
-            c if c == d || BLANKS && blank(c) => {
-                let nl = e + memchr::memchr(b'\n', &buf[e..])?;
-                let end = if buf[nl - 1] == b'\r' { nl - 1 } else { nl };
-                if end > MAX_LINE_BYTES {
-                    return None;
-                }
-                nl + 1
-            }
-            _ => return None,
-        };
-        if e > MAX_LINE_BYTES {
-            return None;
-        }
-        Some((t, [x, y, z], next))
     }
 }
 
@@ -872,7 +815,7 @@ fn digit_value(d: u64, k: usize) -> u64 {
 /// rest. Measured (the 1-hour log's rows `time,x,y,z` parsed in a loop, in
 /// process): 49 ns per row with [`two_load_number`] alone and the cell loop
 /// of [`FastRow::lean_cells`]; 44 ns with [`short_number`] in front and the
-/// unrolled rows of [`Dense::row`]; 38 ns with [`Dense::row_masked`].
+/// rows unrolled; 38 ns with [`Dense::row_masked`].
 #[inline(always)]
 fn lean_number(s: &[u8], i: usize, mark: u8) -> Option<(f64, usize)> {
     if let Some(r) = short_number(s, i, mark) {
@@ -1355,13 +1298,13 @@ mod tests {
         );
     }
 
-    /// Where `Dense::row_masked` takes a line it gives the row of
-    /// `Dense::row`, and it takes every plain line of at most 63 bytes:
+    /// Where `Dense::row_masked` takes a line it gives the row of the
+    /// byte-by-byte scan, and it takes every plain line of at most 63 bytes:
     /// random rows of both layouts, comma, `;` with decimal comma and
     /// blank separated, with odd lines (extra columns, trailing blanks,
     /// runs of blanks, a `\r` inside, long cells, lines over 63 bytes).
     #[test]
-    fn masked_rows_are_those_of_the_unrolled_rows() {
+    fn masked_rows_are_those_of_the_scan() {
         let mut next = xorshift(0x94D0_49BB_1331_11EBu64);
         let mut masked = 0;
         for (delim, decimal_comma) in [(Some(b','), false), (Some(b';'), true), (None, false)] {
@@ -1421,16 +1364,14 @@ mod tests {
                     let bits = |r: Option<(f64, [f64; 3], usize)>| {
                         r.map(|(t, v, e)| (t.to_bits(), v.map(f64::to_bits), e))
                     };
-                    let (m, r) = match delim {
-                        Some(d) => (
-                            dense.row_masked::<false>(&line, d),
-                            dense.row::<false>(&line, d),
-                        ),
-                        None => (
-                            dense.row_masked::<true>(&line, b' '),
-                            dense.row::<true>(&line, b' '),
-                        ),
+                    let m = match delim {
+                        Some(d) => dense.row_masked::<false>(&line, d),
+                        None => dense.row_masked::<true>(&line, b' '),
                     };
+                    // the reference: the byte-by-byte scan of the line
+                    let nl = line.iter().position(|&b| b == b'\n').unwrap();
+                    let content = line[..nl].strip_suffix(b"\r").unwrap_or(&line[..nl]);
+                    let r = p.parse_line(content).map(|(t, v)| (t, v, nl + 1));
                     if m.is_some() {
                         masked += 1;
                         assert_eq!(
@@ -1440,7 +1381,7 @@ mod tests {
                             String::from_utf8_lossy(&line[..70])
                         );
                     }
-                    // a plain line the unrolled row takes, the masks take too
+                    // a plain line the scan takes, the masks take too
                     if plain_short && r.is_some() {
                         assert!(m.is_some(), "{:?}", String::from_utf8_lossy(&line[..70]));
                     }
@@ -1448,30 +1389,6 @@ mod tests {
             }
         }
         assert!(masked > 50_000, "{masked}");
-    }
-
-    /// A dense row with more columns after z ends at its newline: a line
-    /// of exactly [`MAX_LINE_BYTES`] before its `\r\n` is taken, one byte
-    /// more is left to the line-by-line path (which reports it).
-    #[test]
-    fn dense_row_with_more_columns_up_to_the_line_limit() {
-        let p = FastRow {
-            roles: vec![Role::Axis(0, 1.0), Role::Axis(1, 1.0), Role::Axis(2, 1.0)],
-            ..plain()
-        };
-        let dense = p.dense().unwrap();
-        for (extra, taken) in [(0, true), (1, false)] {
-            let mut line = b"0.5,0.25,9.5,".to_vec();
-            line.resize(MAX_LINE_BYTES + extra, b'1');
-            line.extend_from_slice(b"\r\n0.1,0.2,0.3\n");
-            line.resize(line.len() + OPEN_MIN_BYTES, b'\n');
-            let r = dense.row::<false>(&line, b',');
-            assert_eq!(
-                r.map(|r| r.2),
-                taken.then_some(MAX_LINE_BYTES + 2),
-                "extra {extra}"
-            );
-        }
     }
 
     #[test]
