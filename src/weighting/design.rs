@@ -289,14 +289,7 @@ fn refine_jointly(plan: &mut SosPlan, analog: &[AnalogSection]) {
 /// of the weighting's range (grid search, 0.005-sample steps, 0..3).
 fn align_phase(plan: &mut SosPlan) {
     let base = *plan;
-    let w = plan.weighting;
-    let (lo, hi) = w.band_range();
-    let bands: Vec<(f64, Complex64, f64)> = (lo..=hi)
-        .map(|n| {
-            let f = super::ThirdOctave::from_index(n).exact_hz;
-            (f, base.response(f) / w.analog_response(f), w.factor(f))
-        })
-        .collect();
+    let bands = phase_bands(&base);
     // per band, what every candidate shares: z^-1, the product of the base
     // sections (the fold of SosPlan::response up to the sections a
     // candidate adds), z^-D for D = 0..=2 and the base response; a
@@ -335,6 +328,26 @@ fn align_phase(plan: &mut SosPlan) {
             })
             .sum()
     };
+    *plan = best_delay(base, cost);
+}
+
+/// The bands of [`align_phase`]'s cost: for every third-octave band of the
+/// weighting's range, its exact frequency, the ratio of `base`'s response
+/// to the analog one, and the weighting factor.
+fn phase_bands(base: &SosPlan) -> Vec<(f64, Complex64, f64)> {
+    let w = base.weighting;
+    let (lo, hi) = w.band_range();
+    (lo..=hi)
+        .map(|n| {
+            let f = super::ThirdOctave::from_index(n).exact_hz;
+            (f, base.response(f) / w.analog_response(f), w.factor(f))
+        })
+        .collect()
+}
+
+/// Of `base` and `base` delayed by 0.005 .. 3 samples in steps of 0.005
+/// ([`delayed`]), the one of the least `cost` (the first of equals).
+fn best_delay(base: SosPlan, cost: impl Fn(&SosPlan) -> f64) -> SosPlan {
     let mut best = (cost(&base), base);
     for i in 1..=600 {
         let p = delayed(base, i as f64 * 0.005);
@@ -343,7 +356,7 @@ fn align_phase(plan: &mut SosPlan) {
             best = (c, p);
         }
     }
-    *plan = best.1;
+    best.1
 }
 
 /// `base` with the alignment delay `tau` samples appended (see
@@ -706,20 +719,14 @@ mod tests {
 
     /// [`align_phase`] evaluates every candidate from per-band products
     /// shared by all; the reference evaluates [`SosPlan::response`] of the
-    /// candidate and of the base anew each time, as it was written first.
+    /// candidate and of the base anew each time, as it was written first
+    /// (the same bands and the same search over the candidates).
     /// Same plan, bit for bit, for every weighting at 12 rates.
     #[test]
     fn phase_alignment_equals_the_plain_evaluation() {
         fn reference(plan: &mut SosPlan) {
             let base = *plan;
-            let w = plan.weighting;
-            let (lo, hi) = w.band_range();
-            let bands: Vec<(f64, Complex64, f64)> = (lo..=hi)
-                .map(|n| {
-                    let f = super::super::ThirdOctave::from_index(n).exact_hz;
-                    (f, base.response(f) / w.analog_response(f), w.factor(f))
-                })
-                .collect();
+            let bands = phase_bands(&base);
             let cost = |p: &SosPlan| -> f64 {
                 bands
                     .iter()
@@ -729,15 +736,7 @@ mod tests {
                     })
                     .sum()
             };
-            let mut best = (cost(&base), base);
-            for i in 1..=600 {
-                let p = delayed(base, i as f64 * 0.005);
-                let c = cost(&p);
-                if c < best.0 {
-                    best = (c, p);
-                }
-            }
-            *plan = best.1;
+            *plan = best_delay(base, cost);
         }
         let mut delays = std::collections::BTreeSet::new();
         for w in Weighting::ALL {
