@@ -366,6 +366,21 @@ impl AxisAccumulator {
         }
         use wide::{f64x2, CmpGt, CmpLt};
         let v2 = |x: f64, y: f64| f64x2::from([x, y]);
+        // a lane's running maximum and its sample count where `v` exceeds it
+        // (`if v > max { max = v; at = n }` of push, per lane)
+        #[inline(always)]
+        fn raise(max: &mut f64x2, at: &mut [u64; 2], v: f64x2, n: u64) {
+            let up = v.cmp_gt(*max);
+            let bits = up.move_mask();
+            if bits != 0 {
+                *max = up.blend(v, *max);
+                for (lane, at) in at.iter_mut().enumerate() {
+                    if bits & (1 << lane) != 0 {
+                        *at = n;
+                    }
+                }
+            }
+        }
         let n_tau = a.ring.len();
         let per_second = a.fs.round().max(1.0) as u64;
         if a.n == 0 && len > 0 {
@@ -438,15 +453,7 @@ impl AxisAccumulator {
             }
             if n >= n_tau as u64 {
                 let ms = ring_sum.cmp_gt(f64x2::ZERO).blend(ring_sum, f64x2::ZERO) / n_tau_f;
-                let up = ms.cmp_gt(mtvv_lin).move_mask();
-                if up != 0 {
-                    mtvv_lin = ms.cmp_gt(mtvv_lin).blend(ms, mtvv_lin);
-                    for (lane, at) in mtvv_lin_at.iter_mut().enumerate() {
-                        if up & (1 << lane) != 0 {
-                            *at = n;
-                        }
-                    }
-                }
+                raise(&mut mtvv_lin, &mut mtvv_lin_at, ms, n);
                 if n.is_multiple_of(per_second) {
                     let ms = ms.to_array();
                     for (h, lane) in [(hist_a.as_mut(), 0), (hist_b.as_mut(), 1)] {
@@ -458,15 +465,7 @@ impl AxisAccumulator {
             }
             // exponential running r.m.s. (eq. 3)
             exp_state = exp_state * exp_decay + w2 * exp_gain;
-            let up = exp_state.cmp_gt(mtvv_exp).move_mask();
-            if up != 0 {
-                mtvv_exp = exp_state.cmp_gt(mtvv_exp).blend(exp_state, mtvv_exp);
-                for (lane, at) in mtvv_exp_at.iter_mut().enumerate() {
-                    if up & (1 << lane) != 0 {
-                        *at = n;
-                    }
-                }
-            }
+            raise(&mut mtvv_exp, &mut mtvv_exp_at, exp_state, n);
         }
         if let Some((sn, sq, q4)) = seg {
             let (sq, q4) = (sq.to_array(), q4.to_array());
